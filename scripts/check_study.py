@@ -9,7 +9,8 @@ import sys
 
 def main(folder):
     errors = []
-    need = ["report.md", "report.html", "report.json", "steady.csv", "stability/eigenvalues.csv",
+    need = ["report.md", "report.html", "report.json", "steady.csv", "steady_two_point_left.csv",
+            "steady_two_point_right.csv", "stability/eigenvalues.csv",
             "stability/stability.json", "limit_cycles/limit_cycles.json", "limit_cycles/limit_cycles.csv"]
     for v in (30, 35, 110):
         need += [f"run_{v}/timeseries.csv", f"run_{v}/summary.json"]
@@ -38,6 +39,21 @@ def main(folder):
     st = json.load(open(os.path.join(folder, "stability", "stability.json")))
     if st["critical_speed"] is not None and f"{st['critical_speed']:.3f} m/s" not in md:
         errors.append("critical speed in the report differs from stability.json")
+    # The steady-steering figure's tread + flange branch: two-point steady states with all three contacts pressing,
+    # on tangent track and on the curve, at the flange jump of that wheel.
+    for wheel in ("left", "right"):
+        p = os.path.join(folder, f"steady_two_point_{wheel}.csv")
+        if not os.path.isfile(p):
+            continue
+        rows = [line.split(",") for line in open(p) if line[0].isdigit() or line[0] == "-"]
+        ok = [r for r in rows if r[3] == "1"]
+        for radius in ("0", "500"):
+            if not any(r[0] == radius for r in ok):
+                errors.append(f"steady_two_point_{wheel}.csv: no two-point steady state at radius {radius}")
+        for r in ok:
+            if min(float(r[8]), float(r[9]), float(r[10])) <= 0 or (float(r[1]) > 0) != (wheel == "left"):
+                errors.append(f"steady_two_point_{wheel}.csv: a converged row is not a two-point state: {','.join(r)}")
+                break
     if "data:image/png;base64," not in open(os.path.join(folder, "report.html")).read():
         errors.append("report.html does not embed its figures")
     for e in errors:

@@ -167,27 +167,53 @@ def main():
     s.save(fig, "run_110", "Lateral displacement, normal forces and spin rate at 110 m/s (wheel loads 292,410 N).")
 
     # 5. Steady-state steering on tangent and curved track (the paper's Figures 10 and 11).
-    grid = ["--y-grid", "-0.012:0.012:7" if s.quick else "-0.012:0.012:13",
-            "--yaw-grid", "-0.01:0.01:5" if s.quick else "-0.01:0.01:21", "--radii", "0,500"]
+    yaw_grid = "-0.01:0.01:5" if s.quick else "-0.01:0.01:21"
+    grid = ["--y-grid", "-0.012:0.012:7" if s.quick else "-0.012:0.012:13", "--yaw-grid", yaw_grid, "--radii", "0,500"]
     r["steady"] = s.tool("steady-state steering", ["steady", cg, "--out", os.path.join(a.out, "steady.csv")] + grid)
     st, _ = read_csv(os.path.join(a.out, "steady.csv"))
+    # Tread + flange (two-point) contact: at each yaw the wheelset sits at the flange jump and the applied lateral
+    # force is swept; points where tread or flange would pull are not steady states (converged = 0) and are left out.
+    two_point = {}
+    for wheel in ("left", "right"):
+        f = os.path.join(a.out, f"steady_two_point_{wheel}.csv")
+        r[f"steady_two_point_{wheel}"] = s.tool(
+            f"steady-state steering, tread + flange ({wheel})",
+            ["steady", cg, "--two-point", wheel, "--lateral-force-grid",
+             "-90000:90000:7" if s.quick else "-90000:90000:19", "--yaw-grid", yaw_grid, "--radii", "0,500", "--out", f])
+        two_point[wheel], _ = read_csv(f)
     fig, axs = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
     ys = sorted(set(st["y"]))
     colours = plt.cm.coolwarm([i / max(1, len(ys) - 1) for i in range(len(ys))])
     for ax, R in zip(axs, (0.0, 500.0)):
         for y, colour in zip(ys, colours):
-            idx = [i for i in range(len(st["y"])) if st["radius"][i] == R and st["y"][i] == y and st["converged"][i] == 1]
+            # A steady state with a normal force < 0 (a wheel would lift) is not one: left out.
+            idx = [i for i in range(len(st["y"])) if st["radius"][i] == R and st["y"][i] == y and st["converged"][i] == 1
+                   and min(st["N_left"][i], st["N_right"][i]) >= 0]
             if not idx:
                 continue
             flange = any(st["flange_left"][i] or st["flange_right"][i] for i in idx)
             ax.plot([st["lateral_force_norm"][i] for i in idx], [st["yaw_moment_norm"][i] for i in idx],
                     "--" if flange else "-", color=colour, label=f"y = {1e3 * y:+.0f} mm" + (" (flange)" if flange else ""))
+        labelled = False
+        for wheel, marker in (("left", "^"), ("right", "v")):
+            tp = two_point[wheel]
+            for yaw in sorted(set(tp["yaw"])):
+                idx = [i for i in range(len(tp["yaw"]))
+                       if tp["radius"][i] == R and tp["yaw"][i] == yaw and tp["converged"][i] == 1]
+                if not idx:
+                    continue
+                ax.plot([tp["lateral_force_norm"][i] for i in idx], [tp["yaw_moment_norm"][i] for i in idx], ":",
+                        color="0.25", lw=0.6, marker=marker, ms=3.5, mfc="none",
+                        label=None if labelled else "tread + flange (two-point), lateral force swept at each yaw")
+                labelled = True
         ax.set_title("tangent track" if R == 0 else f"curve R = {R:.0f} m")
         ax.set_xlabel("normalised lateral force [-]"); ax.grid(alpha=0.3)
     axs[0].set_ylabel("normalised yaw moment [-]")
     axs[1].legend(fontsize=7, ncol=2)
     s.save(fig, "steady_steering", "Normalised yaw moment versus normalised lateral force, yaw -10..10 mrad, for each "
-           "lateral displacement (dashed: flange contact), tangent track and a 500 m curve.")
+           "lateral displacement (dashed: flange contact), tangent track and a 500 m curve; open triangles: tread + "
+           "flange (two-point) contact at the flange jump (▲ left, ▼ right wheel), one dotted line per yaw with the "
+           "applied lateral force swept over the range where tread and flange both press.")
 
     r["total_time"] = time.monotonic() - t_start
     write_report(s, r)

@@ -7,6 +7,8 @@
 
 #include "dynamics/cone_knife_edge.hpp"
 #include "test_util.hpp"
+#include "wheelset/core/error.hpp"
+#include "wheelset/io/case_file.hpp"
 #include "wheelset/solve/simulate.hpp"
 
 namespace wheelset::analysis {
@@ -90,6 +92,209 @@ TEST(SteadyState, OnThePureRollingLineOfACurveTheLongitudinalCreepVanishes) {
   const SteadyState off = steady_state(m, {0.0, 0.0, 100});
   EXPECT_GT(std::abs(off.e.contact[0].xi), 5e-4);
   EXPECT_LT(off.e.contact[0].xi * off.e.contact[1].xi, 0);
+}
+
+// Two-point contact (tread + flange) on rigid rails, spec §6: the paper's free wheelset (AAR 1:20 on 136RE, 72,280 N
+// at the cg, 30 m/s), y locked at the contact jump, Q_in given, Newton on (beta, M).
+const io::Case& haque() {
+  static const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml");
+  return c;
+}
+
+WheelsetModel haque_model(const track::Track& t = {}) { return WheelsetModel(haque().model, haque().geometry, t); }
+
+SteadyInput two_point(int wheel, double psi, double Q, double station = 0) {
+  SteadyInput in;
+  in.psi = psi;
+  in.station = station;
+  in.contact = wheel == 0 ? dynamics::ContactMode::two_point_left : dynamics::ContactMode::two_point_right;
+  in.lateral_force = Q;
+  return in;
+}
+
+double jump(const WheelsetModel& m, int wheel) {
+  return wheel == 0 ? m.geometry().limits().flange_onset_left : m.geometry().limits().flange_onset_right;
+}
+
+TEST(SteadyStateTwoPoint, WithTheTreadSideRequiredForceTheFlangeCarriesNothing) {
+  // Just on the tread side of the jump the single-point steady state needs Q_req. Two-point contact with Q_in =
+  // Q_req must then put nothing on the flange and reproduce the single-point forces, spin and yaw moment.
+  const WheelsetModel m = haque_model();
+  const double W = m.axle_load();
+  for (int wheel : {0, 1})
+    for (double psi : {0.0, 0.005, -0.005}) {
+      SCOPED_TRACE(::testing::Message() << "wheel " << wheel << ", yaw " << psi);
+      const double side = wheel == 0 ? 1.0 : -1.0;
+      const SteadyState one = steady_state(m, {jump(m, wheel) - side * 1e-9, psi, 0});
+      ASSERT_TRUE(one.converged) << one.message;
+      ASSERT_FALSE(one.e.contact[wheel].geometry.flange);
+      const SteadyState two = steady_state(m, two_point(wheel, psi, one.required_lateral_force));
+      ASSERT_EQ(two.iterations > 0 && two.e.contacts == 3, true) << two.message;
+      EXPECT_TRUE(two.e.contact[wheel].geometry.flange);
+      EXPECT_FALSE(two.e.contact[2].geometry.flange);
+      EXPECT_NEAR(two.e.contact[wheel].N, 0.0, 1e-6 * W);                           // flange
+      EXPECT_NEAR(two.e.contact[2].N, one.e.contact[wheel].N, 1e-6 * W);            // tread
+      EXPECT_NEAR(two.e.contact[1 - wheel].N, one.e.contact[1 - wheel].N, 1e-6 * W);  // other wheel
+      EXPECT_NEAR(two.beta, one.beta, 1e-7);
+      EXPECT_NEAR(two.required_yaw_moment, one.required_yaw_moment, 1e-6 * W * m.contact_half_spacing());
+      EXPECT_NEAR(two.lateral_force_norm, one.lateral_force_norm, 1e-7);
+      EXPECT_NEAR(two.two_point_range[0], one.required_lateral_force, 1e-9 * W);
+    }
+}
+
+TEST(SteadyStateTwoPoint, MoreLateralForceMovesLoadFromTreadToFlangeLinearly) {
+  const WheelsetModel m = haque_model();
+  const double W = m.axle_load();
+  for (double psi : {0.0, 0.005}) {
+    SCOPED_TRACE(::testing::Message() << "yaw " << psi);
+    const double Q0 = steady_state(m, two_point(0, psi, 0.0)).two_point_range[0];
+    ASSERT_TRUE(std::isfinite(Q0));
+    double Nf[4], Nt[4], No[4];
+    for (int i = 0; i < 4; ++i) {
+      const SteadyState s = steady_state(m, two_point(0, psi, Q0 + 0.05 * W + 0.1 * W * i));
+      ASSERT_TRUE(s.converged) << s.message;
+      ASSERT_EQ(s.two_point, TwoPointStatus::compressive);
+      Nf[i] = s.e.contact[0].N;
+      Nt[i] = s.e.contact[2].N;
+      No[i] = s.e.contact[1].N;
+    }
+    // At zero yaw each 0.1 W of lateral force adds the same flange load (second differences < 3 % of the first),
+    // a little more than the force itself: the flange takes it at its contact angle, dN_f/dQ ~ 1/sin(delta_f) > 1.
+    // With yaw the tread's lateral creep force is saturated and shrinks with the tread load, so the split is only
+    // roughly linear (measured slopes 0.72 to 0.84 at 5 mrad): there only the direction and the size are checked.
+    const double d1 = Nf[1] - Nf[0];
+    if (psi == 0.0) {
+      EXPECT_GT(d1, 0.1 * W);
+      EXPECT_LT(d1, 0.13 * W);
+      for (int i = 1; i < 3; ++i) EXPECT_NEAR(Nf[i + 1] - 2 * Nf[i] + Nf[i - 1], 0.0, 0.03 * d1);
+    } else {
+      for (int i = 1; i < 4; ++i) {
+        EXPECT_GT(Nf[i] - Nf[i - 1], 0.06 * W);
+        EXPECT_LT(Nf[i] - Nf[i - 1], 0.13 * W);
+      }
+    }
+    // The tread and the other wheel give up load as the flange takes it (the flange's normal lifts the wheelset).
+    for (int i = 1; i < 4; ++i) {
+      EXPECT_LT(Nt[i], Nt[i - 1]);
+      EXPECT_LT(No[i], No[i - 1]);
+    }
+  }
+}
+
+TEST(SteadyStateTwoPoint, ContactForcesBalanceTheAppliedLoads) {
+  // All accelerations zero: sum of the rail-on-wheelset forces + Q_in + the centripetal and gravity terms = 0.
+  for (double R : {0.0, 500.0}) {
+    const track::Track t = R > 0 ? track::Track({{track::Segment::Kind::curve, 1e5, R, 0.0}}) : track::Track{};
+    const WheelsetModel m = haque_model(t);
+    const double W = m.axle_load(), mass = haque().model.inertia.mass, V = haque().model.speed;
+    const double centripetal = R > 0 ? mass * V * V / R : 0.0;
+    for (int wheel : {0, 1})
+      for (double psi : {0.0, 0.005, -0.005})
+        for (double Q : {0.45 * W, 0.75 * W}) {  // inside the two-point range at these yaws
+          SCOPED_TRACE(::testing::Message() << "R " << R << ", wheel " << wheel << ", yaw " << psi << ", Q " << Q);
+          const double Qin = wheel == 0 ? Q : -Q;
+          const SteadyState s = steady_state(m, two_point(wheel, psi, Qin, R > 0 ? 10.0 : 0.0));
+          ASSERT_TRUE(s.converged) << s.message;
+          double Fy = 0, Fz = 0;
+          for (int c = 0; c < s.e.contacts; ++c) {
+            Fy += s.e.contact[c].force.y();
+            Fz += s.e.contact[c].force.z();
+          }
+          EXPECT_NEAR(Fy + Qin + centripetal, 0.0, 1e-9 * W);
+          EXPECT_NEAR(Fz, W, 1e-9 * W);
+          EXPECT_NEAR(s.e.lateral_total, Fy, 1e-9 * W);
+          EXPECT_NEAR(s.e.V[0] + s.e.V[1], W, 1e-9 * W);
+          EXPECT_NEAR(s.required_lateral_force, Qin, 0.0);
+        }
+  }
+}
+
+TEST(SteadyStateTwoPoint, ATwoPointSteadyStateStaysPutWhenIntegrated) {
+  // The model's own dynamics in two-point mode, with Q_in and the solved M applied and the solved spin: psi'' and
+  // beta' vanish, and an explicit RK4 integration (y locked at the jump) stays there.
+  for (double psi : {0.0, 0.005, -0.005}) {
+    SCOPED_TRACE(::testing::Message() << "yaw " << psi);
+    WheelsetModel base = haque_model();
+    const double Q = 0.4 * base.axle_load();
+    const SteadyState s = steady_state(base, two_point(0, psi, Q));
+    ASSERT_TRUE(s.converged) << s.message;
+    ModelConfig c = haque().model;
+    c.loads.lateral_force = Q;
+    c.loads.yaw_moment = s.required_yaw_moment;
+    c.contact.normal_tolerance = 1e-12;
+    const WheelsetModel held(c, haque().geometry);
+    const dynamics::ContactMode mode = dynamics::ContactMode::two_point_left;
+    std::vector<double> x = {jump(held, 0), 0.0, psi, 0.0, s.beta}, dx(5);
+    double N[3] = {s.e.contact[0].N, s.e.contact[1].N, s.e.contact[2].N};
+    dynamics::Evaluation e;
+    ASSERT_TRUE(held.evaluate(0, x.data(), dx.data(), e, N, mode));
+    EXPECT_LT(std::abs(e.psidd), 1e-8);
+    EXPECT_LT(std::abs(e.betad), 1e-8);
+    EXPECT_EQ(dx[dynamics::kY], 0.0);
+    EXPECT_EQ(dx[dynamics::kYd], 0.0);
+    const double h = 2e-4;
+    std::vector<double> k1(5), k2(5), k3(5), k4(5), xt(5);
+    auto f = [&](const std::vector<double>& xs, std::vector<double>& d) {
+      ASSERT_TRUE(held.evaluate(0, xs.data(), d.data(), e, N, mode));
+      for (int q = 0; q < 3; ++q) EXPECT_GT(e.contact[q].N, 0.0);
+    };
+    double dev_psi = 0, dev_beta = 0;
+    for (int step = 0; step < 1000; ++step) {  // 0.2 s
+      f(x, k1);
+      for (int q = 0; q < 5; ++q) xt[q] = x[q] + 0.5 * h * k1[q];
+      f(xt, k2);
+      for (int q = 0; q < 5; ++q) xt[q] = x[q] + 0.5 * h * k2[q];
+      f(xt, k3);
+      for (int q = 0; q < 5; ++q) xt[q] = x[q] + h * k3[q];
+      f(xt, k4);
+      for (int q = 0; q < 5; ++q) x[q] += h / 6 * (k1[q] + 2 * k2[q] + 2 * k3[q] + k4[q]);
+      dev_psi = std::max(dev_psi, std::abs(x[dynamics::kPsi] - psi));
+      dev_beta = std::max(dev_beta, std::abs(x[dynamics::kBeta] - s.beta));
+    }
+    EXPECT_EQ(x[dynamics::kY], jump(held, 0));
+    EXPECT_LT(dev_psi, 1e-9);
+    EXPECT_LT(dev_beta, 1e-7);
+  }
+}
+
+TEST(SteadyStateTwoPoint, ALateralForceOutsideTheTwoPointRangeIsReportedNotSolved) {
+  const WheelsetModel m = haque_model();
+  const double W = m.axle_load();
+  const SteadyState inside = steady_state(m, two_point(0, 0.0, 0.3 * W));
+  ASSERT_TRUE(inside.converged) << inside.message;
+  const double lo = inside.two_point_range[0], hi = inside.two_point_range[1];
+  ASSERT_TRUE(std::isfinite(lo) && std::isfinite(hi));
+  EXPECT_LT(lo, 0.3 * W);
+  EXPECT_GT(hi, 0.3 * W);
+  // Too little force: the flange would have to pull.
+  const SteadyState below = steady_state(m, two_point(0, 0.0, lo - 0.1 * W));
+  EXPECT_FALSE(below.converged);
+  EXPECT_EQ(below.two_point, TwoPointStatus::flange_lifts);
+  EXPECT_LT(below.e.contact[0].N, 0.0);
+  EXPECT_NE(below.message.find("leaves the flange"), std::string::npos) << below.message;
+  // Too much: the tread would have to pull: flange-only contact, the wheel climbs.
+  const SteadyState above = steady_state(m, two_point(0, 0.0, hi + 0.1 * W));
+  EXPECT_FALSE(above.converged);
+  EXPECT_EQ(above.two_point, TwoPointStatus::tread_lifts);
+  EXPECT_LT(above.e.contact[2].N, 0.0);
+  EXPECT_NE(above.message.find("climbs"), std::string::npos) << above.message;
+  // At the ends of the range the tread (hi) and the flange (lo) force vanish.
+  EXPECT_NEAR(steady_state(m, two_point(0, 0.0, hi)).e.contact[2].N, 0.0, 1e-6 * W);
+  EXPECT_NEAR(steady_state(m, two_point(0, 0.0, lo)).e.contact[0].N, 0.0, 1e-6 * W);
+}
+
+TEST(SteadyStateTwoPoint, FlexibleRailsAreRejectedForNow) {
+  ModelConfig c = haque().model;
+  c.rails.flexible = true;
+  c.rails.mass = 100;
+  c.rails.stiffness = 1e8;
+  const WheelsetModel m(c, haque().geometry);
+  try {
+    steady_state(m, two_point(0, 0.0, 20000));
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("flexible"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
