@@ -106,71 +106,134 @@ ContactFrame contact_frame(const Frame& f, double s, const WheelContact& w, doub
 
 }  // namespace
 
+void WheelsetModel::constraint(const double u[2], double psi, RelativeConstraint& g) const {
+  if (!config_.rails.flexible) {
+    ConstraintGeometry c;
+    geometry_->at(u[0], psi, c);
+    g = split(c);
+  } else {
+    geometry_->at_relative(u[0], u[1], psi, g);
+  }
+}
+
+void WheelsetModel::locked_constraint(int k, const double u[2], double psi, RelativeConstraint& tread,
+                                      RelativeConstraint& flange) const {
+  const double yf = k == 0 ? limits_.flange_onset_left : limits_.flange_onset_right;
+  const double s = k == 0 ? 1.0 : -1.0, eps = 1e-9;
+  // Rigid rails: both relative displacements are y and both are locked.
+  double v[2] = {u[0], u[1]};
+  if (!config_.rails.flexible) v[0] = v[1] = yf - s * eps;
+  else v[k] = yf - s * eps;
+  constraint(v, psi, tread);
+  if (!config_.rails.flexible) v[0] = v[1] = yf + s * eps;
+  else v[k] = yf + s * eps;
+  constraint(v, psi, flange);
+}
+
 WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x) const {
   const bool two_point_allowed = config_.contact.two_point;
   const bool flex = config_.rails.flexible;
-  const double yd = x[kYd], psid = x[kPsid], psi = x[kPsi];
-  const double ud = flex ? yd - 0.5 * (x[kRailLd] + x[kRailRd]) : yd;
-  const double yf = k == 0 ? limits_.flange_onset_left : limits_.flange_onset_right;
-  const double s = k == 0 ? 1.0 : -1.0, eps = 1e-9;
-  ConstraintGeometry tread, flange;
-  geometry_->at(yf - s * eps, psi, tread);
-  geometry_->at(yf + s * eps, psi, flange);
-  // Where the wheelset comes from: the flange side if it is moving towards the centre.
-  const bool from_flange = s * ud < 0;
-  const ConstraintGeometry& before = from_flange ? flange : tread;
+  const double psi = x[kPsi], s = k == 0 ? 1.0 : -1.0;
+  const double yr[2] = {flex ? x[kRailL] : 0.0, flex ? x[kRailR] : 0.0};
+  const double yrd[2] = {flex ? x[kRailLd] : 0.0, flex ? x[kRailRd] : 0.0};
+  const double u[2] = {x[kY] - yr[0], x[kY] - yr[1]};
+  RelativeConstraint tread, flange;
+  locked_constraint(k, u, psi, tread, flange);
+  // Where the wheelset comes from: the flange side if it is moving towards the centre relative to rail k.
+  const bool from_flange = s * (x[kYd] - yrd[k]) < 0;
+  const RelativeConstraint& before = from_flange ? flange : tread;
 
+  // Coordinates Q = (y, z, phi, psi[, y_rL, y_rR]) with the kinetic-energy metric M; independent velocities
+  // v = (y', psi'[, y_rL', y_rR']), Q' = J v with J from the constraint of a contact set.
+  const int nq = flex ? 6 : 4, nv = flex ? 4 : 2;
   const Inertia& in = config_.inertia;
-  const Eigen::Vector4d Md(in.mass, in.mass, in.roll_inertia, in.yaw_inertia);
-  const Eigen::Matrix4d M = Md.asDiagonal();
-  auto jac = [](const ConstraintGeometry& g) {
-    Eigen::Matrix<double, 4, 2> J;
-    J << 1, 0, g.z_y, g.z_psi, g.phi_y, g.phi_psi, 0, 1;
+  Eigen::VectorXd Md(nq);
+  Md.head(4) << in.mass, in.mass, in.roll_inertia, in.yaw_inertia;
+  if (flex) Md.tail(2).setConstant(config_.rails.mass);
+  const Eigen::MatrixXd M = Md.asDiagonal();
+  auto jac = [&](const RelativeConstraint& g) {
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nq, nv);
+    J(0, 0) = 1;
+    J(1, 0) = g.z_q[0] + g.z_q[1];
+    J(2, 0) = g.phi_q[0] + g.phi_q[1];
+    J(1, 1) = g.z_q[2];
+    J(2, 1) = g.phi_q[2];
+    J(3, 1) = 1;
+    if (flex)
+      for (int i = 0; i < 2; ++i) {
+        J(1, 2 + i) = -g.z_q[i];
+        J(2, 2 + i) = -g.phi_q[i];
+        J(4 + i, 2 + i) = 1;
+      }
     return J;
   };
-  const Eigen::Vector4d qd = jac(before) * Eigen::Vector2d(ud, psid);
+  Eigen::VectorXd v0(nv);
+  v0.head(2) << x[kYd], x[kPsid];
+  if (flex) v0.tail(2) << yrd[0], yrd[1];
+  const Eigen::VectorXd qd = jac(before) * v0;
   const double T0 = 0.5 * qd.dot(M * qd);
 
-  // Generalised directions of unit normal forces at the jump (columns of the normal-force system).
+  // Generalised directions of unit normal forces at the jump (columns of the normal-force system); on flexible
+  // rails each normal force also pushes its rail.
   const Frame f = frame_of(psi, tread.phi);
-  auto normal_direction = [&](const WheelContact& w, double side) {
+  auto normal_direction = [&](const WheelContact& w, int wheel) {
+    const double side = wheel == 0 ? 1.0 : -1.0;
     const ContactFrame c = contact_frame(f, side, w, psi, tread.phi, config_.terms.contact_lead);
     const Vector3d pxn = c.p.cross(c.n);
-    return Eigen::Vector4d(c.n.y(), c.n.z(), pxn.dot(f.e1), pxn.dot(f.e3p));
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(nq);
+    d.head(4) << c.n.y(), c.n.z(), pxn.dot(f.e1), pxn.dot(f.e3p);
+    if (flex) d(4 + wheel) = -c.n.y();
+    return d;
   };
-  Eigen::Matrix<double, 4, 3> Wn;
-  Wn.col(0) = normal_direction(tread.wheel[k], s);        // tread of wheel k
-  Wn.col(1) = normal_direction(flange.wheel[k], s);       // flange of wheel k
-  Wn.col(2) = normal_direction(tread.wheel[1 - k], -s);   // the other wheel
+  Eigen::MatrixXd Wn(nq, 3);
+  Wn.col(0) = normal_direction(tread.wheel[k], k);        // tread of wheel k
+  Wn.col(1) = normal_direction(flange.wheel[k], k);       // flange of wheel k
+  Wn.col(2) = normal_direction(tread.wheel[1 - k], 1 - k);  // the other wheel
 
-  // Two-point candidate: only psi free.
-  const Eigen::Vector4d J2(0, tread.z_psi, tread.phi_psi, 1);
-  const double psid2 = J2.dot(M * qd) / J2.dot(M * J2);
-  const Eigen::Vector4d q2 = J2 * psid2;
-  const Eigen::Vector4d impulse = M * (q2 - qd);
+  // Projection onto the velocities a contact set allows: Q'+ = J (J^T M J)^-1 J^T M Q'-.
+  auto project = [&](const Eigen::MatrixXd& J) -> Eigen::VectorXd {
+    return (J.transpose() * M * J).ldlt().solve(J.transpose() * (M * qd));
+  };
+  // Two-point contact: u_k locked, so y' = y_rk' (rigid rails: y' = 0); free: psi'[, the common velocity of the
+  // wheelset and rail k, the other rail's velocity].
+  Eigen::MatrixXd P2 = Eigen::MatrixXd::Zero(nv, flex ? 3 : 1);
+  if (flex) {
+    P2(0, 0) = P2(2 + k, 0) = 1;
+    P2(1, 1) = 1;
+    P2(3 - k, 2) = 1;
+  } else {
+    P2(1, 0) = 1;
+  }
+  const Eigen::MatrixXd J2 = jac(tread) * P2;
+  const Eigen::VectorXd v2 = P2 * project(J2);
+  const Eigen::VectorXd q2 = jac(tread) * v2;
+  const Eigen::VectorXd impulse = M * (q2 - qd);
   const Eigen::Vector3d P = Wn.colPivHouseholderQr().solve(impulse);  // impulses of the three contacts
 
   JumpImpact out;
   out.tread_impulse_negative = P(0) < 0;
-  Eigen::Vector2d v;
+  Eigen::VectorXd v;
   // Arriving from the tread, the strike locks u even when a rigid impact would need the tread to pull (a rigid
   // wheel would hop up the flange and chatter between flange and tread without end); see docs/model.md §5.6.
   if (two_point_allowed && (!from_flange || P(0) >= 0) && P(1) >= 0) {
     out.result = JumpImpact::Result::two_point;
-    v = Eigen::Vector2d(0, psid2);
+    v = v2;
     out.energy_lost = T0 - 0.5 * q2.dot(M * q2);
   } else {
     // Without two-point contact a strike rides up the flange and a descent lands on the tread.
     const bool onto_flange = two_point_allowed ? P(1) >= 0 : !from_flange;
     out.result = onto_flange ? JumpImpact::Result::flange : JumpImpact::Result::tread;
-    const Eigen::Matrix<double, 4, 2> J = jac(onto_flange ? flange : tread);
-    const Eigen::Matrix2d A = J.transpose() * M * J;
-    v = A.ldlt().solve(J.transpose() * (M * qd));
-    const Eigen::Vector4d qp = J * v;
+    const Eigen::MatrixXd J = jac(onto_flange ? flange : tread);
+    v = project(J);
+    const Eigen::VectorXd qp = J * v;
     out.energy_lost = T0 - 0.5 * qp.dot(M * qp);
   }
-  x[kYd] += v(0) - ud;  // flexible rails keep their velocity; the relative velocity changes
+  x[kYd] = v(0);
   x[kPsid] = v(1);
+  if (flex) {
+    x[kRailLd] = v(2);
+    x[kRailRd] = v(3);
+  }
   return out;
 }
 
@@ -195,31 +258,36 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   const double y = x[kY], yd = x[kYd], psi = x[kPsi], psid = x[kPsid], beta = x[kBeta];
   const double yr[2] = {flex ? x[kRailL] : 0.0, flex ? x[kRailR] : 0.0};
   const double yrd[2] = {flex ? x[kRailLd] : 0.0, flex ? x[kRailRd] : 0.0};
-  // Both rails displaced together for the geometry (docs/model.md: flexible rails, option (a) of spec §2.3).
-  const double u = y - 0.5 * (yr[0] + yr[1]);
-  const double ud = locked ? 0.0 : yd - 0.5 * (yrd[0] + yrd[1]);
+  // Relative coordinates q = (u_L, u_R, psi), u_i = y - y_ri, and their rates. Locked: u_k (rigid rails: both).
+  const double u[2] = {y - yr[0], y - yr[1]};
+  double qd[3] = {yd - yrd[0], yd - yrd[1], psid};
+  if (locked) {
+    qd[k2] = 0;
+    if (!flex) qd[1 - k2] = 0;
+  }
 
   // Geometry. In two-point contact the constraint and the tread contact come from the tread side of the jump,
   // the flange contact from the flange side.
-  ConstraintGeometry& g = e.g;
+  RelativeConstraint& g = e.g;
   WheelContact extra{};
   if (locked) {
-    const double yf = k2 == 0 ? limits_.flange_onset_left : limits_.flange_onset_right;
-    const double s = k2 == 0 ? 1.0 : -1.0, eps = 1e-9;
-    ConstraintGeometry flange_side;
-    geometry_->at(yf + s * eps, psi, flange_side);
-    geometry_->at(yf - s * eps, psi, g);
+    RelativeConstraint flange_side;
+    locked_constraint(k2, u, psi, g, flange_side);
     extra = g.wheel[k2];                       // the tread contact of wheel k2
     g.wheel[k2] = flange_side.wheel[k2];       // its flange contact
-    g.z_y = g.phi_y = 0;                       // u does not move: only the yaw terms remain
   } else {
-    geometry_->at(u, psi, g);
+    constraint(u, psi, g);
   }
   const double z = g.z, phi = g.phi;
-  const double zd = g.z_y * ud + g.z_psi * psid;
-  const double phid = g.phi_y * ud + g.phi_psi * psid;
-  const double Qz = g.z_yy * ud * ud + 2 * g.z_ypsi * ud * psid + g.z_psipsi * psid * psid;
-  const double Qphi = g.phi_yy * ud * ud + 2 * g.phi_ypsi * ud * psid + g.phi_psipsi * psid * psid;
+  double zd = 0, phid = 0, Qz = 0, Qphi = 0;
+  for (int i = 0; i < 3; ++i) {
+    zd += g.z_q[i] * qd[i];
+    phid += g.phi_q[i] * qd[i];
+    for (int j = 0; j < 3; ++j) {
+      Qz += g.z_qq[i][j] * qd[i] * qd[j];
+      Qphi += g.phi_qq[i][j] * qd[i] * qd[j];
+    }
+  }
   e.zd = zd;
   e.phid = phid;
   e.mode = mode;
@@ -313,11 +381,11 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   const double mr = config_.rails.mass;
   if (has_ydd) {
     A(0, iy) = m;
-    A(1, iy) = m * g.z_y;
-    A(2, iy) = Ix * g.phi_y;
+    A(1, iy) = m * (g.z_q[0] + g.z_q[1]);
+    A(2, iy) = Ix * (g.phi_q[0] + g.phi_q[1]);
   }
-  A(1, ipsi) = m * g.z_psi;
-  A(2, ipsi) = Ix * g.phi_psi;
+  A(1, ipsi) = m * g.z_q[2];
+  A(2, ipsi) = Ix * g.phi_q[2];
   A(3, ipsi) = Iz * cph;
   for (int c = 0; c < nc; ++c) {
     const Vector3d pxn = cf[c].p.cross(cf[c].n);
@@ -329,14 +397,14 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   }
   if (flex) {
     for (int i = 0; i < 2; ++i) {
-      // u = y - (y_rL + y_rR)/2 in the constraint accelerations.
-      A(1, ir + i) = -0.5 * m * g.z_y;
-      A(2, ir + i) = -0.5 * Ix * g.phi_y;
+      // u_i = y - y_ri in the constraint accelerations.
+      A(1, ir + i) = -m * g.z_q[i];
+      A(2, ir + i) = -Ix * g.phi_q[i];
       A(4 + i, ir + i) = mr;
     }
-    if (locked) {
+    if (locked) {  // u_k locked: y'' = y_rk''
       A(6, iy) = 1;
-      A(6, ir) = A(6, ir + 1) = -0.5;
+      A(6, ir + k2) = -1;
     }
   }
   // Rows 0..3 are the body equations, 4, 5 the rails (when flexible), 6 the lock; as many as unknowns.

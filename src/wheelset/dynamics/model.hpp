@@ -39,7 +39,7 @@ struct ContactState {
 
 /// One evaluation of the model: the derivatives and every quantity reported as output.
 struct Evaluation {
-  ConstraintGeometry g;
+  RelativeConstraint g;
   ContactMode mode = ContactMode::single;
   int contacts = 2;              ///< active contacts
   ContactState contact[3];       ///< [0] left wheel, [1] right wheel, [2] in two-point contact the tread contact of
@@ -108,6 +108,12 @@ class WheelsetModel {
   double normalized_yaw_moment(const Evaluation& e) const;
 
  private:
+  /// The constraint at relative displacements u (rigid rails: u[0] = y, u[1] ignored).
+  void constraint(const double u[2], double psi, RelativeConstraint& g) const;
+  /// Both sides of the contact jump of wheel k, u_k at the jump (rigid rails: y at the jump).
+  void locked_constraint(int k, const double u[2], double psi, RelativeConstraint& tread,
+                         RelativeConstraint& flange) const;
+
   ModelConfig config_;
   std::shared_ptr<const GeometrySource> geometry_;
   track::Track track_;

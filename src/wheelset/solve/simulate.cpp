@@ -59,11 +59,11 @@ class WheelsetOde final : public OdeSystem {
     const bool single = mode == ContactMode::single;
     for (int c = 0; c < 2; ++c) g[c] = (ok ? scratch_.contact[c].N : N_[c]) / W;
     if (!opt_.stop_on_wheel_lift && single) g[0] = g[1] = 1.0;
-    const double u = relative_y(x);
-    g[2] = single ? u - lim_.flange_onset_left : 1.0;
-    g[3] = single ? lim_.flange_onset_right - u : 1.0;
-    g[4] = opt_.stop_on_climb ? u - lim_.climb_left : -1.0;
-    g[5] = opt_.stop_on_climb ? lim_.climb_right - u : -1.0;
+    const double uL = relative_y(0, x), uR = relative_y(1, x);
+    g[2] = single ? uL - lim_.flange_onset_left : 1.0;
+    g[3] = single ? lim_.flange_onset_right - uR : 1.0;
+    g[4] = opt_.stop_on_climb ? uL - lim_.climb_left : -1.0;
+    g[5] = opt_.stop_on_climb ? lim_.climb_right - uR : -1.0;
     g[6] = single ? 1.0 : (ok ? scratch_.contact[2].N : N_[2]) / W;
   }
   bool eval(double t, const double* x, double* dxdt, Evaluation& e) {
@@ -78,9 +78,10 @@ class WheelsetOde final : public OdeSystem {
     N_[1] = Nr;
     N_[2] = Nextra;
   }
-  double relative_y(const double* x) const {
+  /// u_k = y - y_rk: the wheelset's lateral displacement relative to rail k (rigid rails: y).
+  double relative_y(int k, const double* x) const {
     if (!model_.config().rails.flexible) return x[dynamics::kY];
-    return x[dynamics::kY] - 0.5 * (x[dynamics::kRailL] + x[dynamics::kRailR]);
+    return x[dynamics::kY] - x[k == 0 ? dynamics::kRailL : dynamics::kRailR];
   }
   ContactMode mode = ContactMode::single;
   long evaluations = 0, iterations = 0;
@@ -138,7 +139,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
   auto place = [&](int k, double side) {
     const double s = k == 0 ? 1.0 : -1.0;
     const double yf = k == 0 ? lim.flange_onset_left : lim.flange_onset_right;
-    x[dynamics::kY] += yf + side * s * 1e-9 - ode.relative_y(x.data());
+    x[dynamics::kY] += yf + side * s * 1e-9 - ode.relative_y(k, x.data());
   };
   // The contact of wheel k jumps (tread <-> flange): plastic impact, then two-point contact if it holds.
   Evaluation probe;
@@ -207,10 +208,9 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
         bool jumped = false;
         // A normal force jumps with the contact at y_f, so its root may be found a hair before u reaches y_f: a
         // root of N next to a jump is the jump.
-        const double u_now = ode.relative_y(x.data());
         for (int w : {0, 1}) {
           const double yf = w == 0 ? lim.flange_onset_left : lim.flange_onset_right;
-          const bool near_jump = std::abs(u_now - yf) < 1e-6 && (fired(0) != 0 || fired(1) != 0);
+          const bool near_jump = std::abs(ode.relative_y(w, x.data()) - yf) < 1e-6 && (fired(0) != 0 || fired(1) != 0);
           if (fired(2 + w) == 0 && !near_jump) continue;
           jumped = true;
           if (fired(2 + w) > 0) res.events.push_back({t, "flange_contact_begin", w == 0 ? "left" : "right"});
