@@ -1,1 +1,1 @@
-target_sources(wheelset_unit_tests PRIVATE model_test.cpp two_point_test.cpp)
+target_sources(wheelset_unit_tests PRIVATE flexible_geometry_test.cpp model_test.cpp two_point_test.cpp)

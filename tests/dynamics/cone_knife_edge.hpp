@@ -20,15 +20,18 @@ class ConeOnKnifeEdges final : public dynamics::GeometrySource {
   void at(double y, double psi, dynamics::ConstraintGeometry& g) const override {
     const double hy = 1e-5, hp = 1e-4;
     double z00, p00, zpy, ppy, zmy, pmy, zpp, ppp, zmp, pmp, zpq, ppq, zpr, ppr, zmq, pmq, zmr, pmr;
-    solve(y, psi, z00, p00, &g);
-    solve(y + hy, psi, zpy, ppy);
-    solve(y - hy, psi, zmy, pmy);
-    solve(y, psi + hp, zpp, ppp);
-    solve(y, psi - hp, zmp, pmp);
-    solve(y + hy, psi + hp, zpq, ppq);
-    solve(y - hy, psi - hp, zmq, pmq);
-    solve(y + hy, psi - hp, zpr, ppr);
-    solve(y - hy, psi + hp, zmr, pmr);
+    dynamics::RelativeConstraint contacts;
+    solve(y, y, psi, z00, p00, &contacts);
+    g.wheel[0] = contacts.wheel[0];
+    g.wheel[1] = contacts.wheel[1];
+    solve(y + hy, y + hy, psi, zpy, ppy);
+    solve(y - hy, y - hy, psi, zmy, pmy);
+    solve(y, y, psi + hp, zpp, ppp);
+    solve(y, y, psi - hp, zmp, pmp);
+    solve(y + hy, y + hy, psi + hp, zpq, ppq);
+    solve(y - hy, y - hy, psi - hp, zmq, pmq);
+    solve(y + hy, y + hy, psi - hp, zpr, ppr);
+    solve(y - hy, y - hy, psi + hp, zmr, pmr);
     g.z = z00;
     g.phi = p00;
     g.z_y = (zpy - zmy) / (2 * hy);
@@ -45,17 +48,59 @@ class ConeOnKnifeEdges final : public dynamics::GeometrySource {
   dynamics::GeometryLimits limits() const override { return {}; }
   double nominal_radius() const override { return r0_; }
 
-  /// Exact (z, phi) at (y, psi); fills the contact data when g is given.
-  void solve(double y, double psi, double& z, double& phi, dynamics::ConstraintGeometry* g = nullptr) const {
+  /// Each rail on its own: the knife edges at relative displacements u_L, u_R (exact for flexible rails).
+  void at_relative(double u_left, double u_right, double psi, dynamics::RelativeConstraint& g, int = -1,
+                   double = 0) const override {
+    const double h[3] = {1e-5, 1e-5, 1e-4};  // steps in u_L, u_R [m] and psi [rad]
+    const double q0[3] = {u_left, u_right, psi};
+    auto eval = [&](double du, double dv, double dp, double& z, double& phi) {
+      solve(q0[0] + du, q0[1] + dv, q0[2] + dp, z, phi);
+    };
+    double z0, p0;
+    solve(u_left, u_right, psi, z0, p0, &g);
+    g.z = z0;
+    g.phi = p0;
+    g.sample_y[0] = u_left;
+    g.sample_y[1] = u_right;
+    auto shifted = [&](int i, double a, int j, double b, double& z, double& phi) {
+      double d[3] = {0, 0, 0};
+      d[i] += a;
+      d[j] += b;
+      eval(d[0], d[1], d[2], z, phi);
+    };
+    for (int i = 0; i < 3; ++i) {
+      double zp, pp, zm, pm;
+      shifted(i, h[i], i, 0, zp, pp);
+      shifted(i, -h[i], i, 0, zm, pm);
+      g.z_q[i] = (zp - zm) / (2 * h[i]);
+      g.phi_q[i] = (pp - pm) / (2 * h[i]);
+      g.z_qq[i][i] = (zp - 2 * z0 + zm) / (h[i] * h[i]);
+      g.phi_qq[i][i] = (pp - 2 * p0 + pm) / (h[i] * h[i]);
+      for (int j = 0; j < i; ++j) {
+        double z1, p1, z2, p2, z3, p3, z4, p4;
+        shifted(i, h[i], j, h[j], z1, p1);
+        shifted(i, -h[i], j, -h[j], z2, p2);
+        shifted(i, h[i], j, -h[j], z3, p3);
+        shifted(i, -h[i], j, h[j], z4, p4);
+        g.z_qq[i][j] = g.z_qq[j][i] = (z1 + z2 - z3 - z4) / (4 * h[i] * h[j]);
+        g.phi_qq[i][j] = g.phi_qq[j][i] = (p1 + p2 - p3 - p4) / (4 * h[i] * h[j]);
+      }
+    }
+  }
+
+  /// Exact (z, phi) at (u_L, u_R, psi); fills the contact data when g is given.
+  void solve(double uL, double uR, double psi, double& z, double& phi,
+             dynamics::RelativeConstraint* g = nullptr) const {
+    const double u[2] = {uL, uR};
     z = 0;
     phi = 0;
     for (int it = 0; it < 50; ++it) {
       double r[2], J[2][2];
-      residual(y, psi, z, phi, r);
+      residual(u, psi, z, phi, r);
       const double h = 1e-7;
       double rz[2], rp[2];
-      residual(y, psi, z + h, phi, rz);
-      residual(y, psi, z, phi + h, rp);
+      residual(u, psi, z + h, phi, rz);
+      residual(u, psi, z, phi + h, rp);
       for (int i = 0; i < 2; ++i) {
         J[i][0] = (rz[i] - r[i]) / h;
         J[i][1] = (rp[i] - r[i]) / h;
@@ -69,7 +114,7 @@ class ConeOnKnifeEdges final : public dynamics::GeometrySource {
     }
     if (g) {
       double r[2], w[2];
-      residual(y, psi, z, phi, r, w);
+      residual(u, psi, z, phi, r, w);
       for (int i = 0; i < 2; ++i) {
         const double s = i == 0 ? 1.0 : -1.0;
         g->wheel[i].r = radius(s, w[i]);
@@ -86,11 +131,11 @@ class ConeOnKnifeEdges final : public dynamics::GeometrySource {
   double radius(double s, double w) const { return r0_ - lambda_ * (s * w - a0_); }
 
   // For each wheel: min over the rail line of (distance to the axle - cone radius); w = axial coordinate there.
-  void residual(double y, double psi, double z, double phi, double r[2], double* w_out = nullptr) const {
+  void residual(const double u[2], double psi, double z, double phi, double r[2], double* w_out = nullptr) const {
     const double e2x = -std::sin(psi) * std::cos(phi), e2y = std::cos(psi) * std::cos(phi), e2z = std::sin(phi);
     for (int i = 0; i < 2; ++i) {
       const double s = i == 0 ? 1.0 : -1.0;
-      const double dy = s * a0_ - y, dz = -(r0_ + z);
+      const double dy = s * a0_ - u[i], dz = -(r0_ + z);
       double X = 0;
       double w = 0, dist = 0;
       for (int it = 0; it < 50; ++it) {

@@ -143,10 +143,60 @@ TEST(WheelsetModel, HalvingTheTolerancesChangesTheMotionByLessThanAMicrometre) {
   EXPECT_LT(d, 1e-6);  // against an amplitude of 4 mm
 }
 
-// Not tested: energy conservation with flexible rails. The geometry uses one relative displacement
-// u = y - (y_rL + y_rR)/2 (spec §2.3 option (a)), so when the rails deflect unequally the normal forces do work:
-// in a frictionless run (k_r = 2e7 N/m, m_r = 200 kg) the energy drifted by 1.0 J against a kinetic swing of
-// 0.17 J. Option (b), one table per wheel-rail pair, is the fix (docs/model.md, open items).
+// The frictionless flexible-rail run of the test below, on the geometry `g`; returns the energy drift relative to
+// the kinetic swing, and checks that the rails moved differently.
+double flexible_energy_drift(std::shared_ptr<const GeometrySource> g) {
+  // As above, with each rail a lateral mass-spring (no damping) and the exact constraint of each wheel on its own
+  // rail (spec §2.3 option (b)): the two rails deflect unequally, so this checks the per-side constraint terms and
+  // the rail rows of the normal-force system. Energy includes the rails' kinetic and spring energy.
+  ModelConfig c = table1(30);
+  c.contact.mu_tread = c.contact.mu_flange = 0;
+  c.suspension.enabled = true;
+  c.suspension.longitudinal_stiffness = 2e5;
+  c.rails.flexible = true;
+  c.rails.mass = 200;
+  c.rails.stiffness = 2e7;
+  c.rails.damping = 0;
+  const WheelsetModel m(c, std::move(g));
+  const auto out = run(m, {0, 0.015, 0, 0, 0}, 0.25, 0.005, 1e-10);  // 0.2 J of lateral kinetic energy
+  const double E0 = out.front().e.energy;
+  double swing = 0, drift = 0, rail_difference = 0;
+  for (const auto& s : out) {
+    swing = std::max(swing, 0.5 * c.inertia.mass * s.x[kYd] * s.x[kYd]);
+    drift = std::max(drift, std::abs(s.e.energy - E0));
+    rail_difference = std::max(rail_difference, std::abs(s.x[kRailL] - s.x[kRailR]));
+  }
+  EXPECT_GT(swing, 0.1);
+  EXPECT_GT(rail_difference, 1e-5);  // the rails do move differently (option (a) drifted 1.0 J here)
+  return drift / swing;
+}
+
+// A geometry that knows only the rigid constraint: flexible rails get the default per-side combination
+// (combine_sides), as a contact table does.
+class RigidOnly final : public GeometrySource {
+ public:
+  explicit RigidOnly(std::shared_ptr<const GeometrySource> g) : g_(std::move(g)) {}
+  void at(double y, double psi, ConstraintGeometry& out) const override { g_->at(y, psi, out); }
+  GeometryLimits limits() const override { return g_->limits(); }
+  double nominal_radius() const override { return g_->nominal_radius(); }
+
+ private:
+  std::shared_ptr<const GeometrySource> g_;
+};
+
+TEST(WheelsetModel, FrictionlessWheelsetOnFlexibleRailsConservesEnergy) {
+  // The exact constraint of each wheel on its own rail: conserved to the integrator's tolerance (measured 1e-7).
+  EXPECT_LT(flexible_energy_drift(cone()), 1e-6);
+}
+
+TEST(WheelsetModel, FlexibleRailsFromTheRigidConstraintNearlyConserveEnergy) {
+  // What a contact table gives: the per-side construction from the rigid constraint (combine_sides with the
+  // rolling shift). Its gradients are off by a few 0.1 % (tests/dynamics/flexible_geometry_test.cpp), so the
+  // normal forces do a little work: measured 1.6e-3 of the kinetic swing (in an earlier run from y0 = 5 mm:
+  // 2.3e-3; without the rolling shift 0.19; option (a) of spec §2.3, both rails displaced together, 6).
+  // Bound: 1e-2.
+  EXPECT_LT(flexible_energy_drift(std::make_shared<RigidOnly>(cone())), 1e-2);
+}
 
 TEST(WheelsetModel, StiffFlexibleRailsApproachRigidRails) {
   ModelConfig c = table1(20);

@@ -31,11 +31,19 @@ struct RelativeConstraint {
   double z_q[3] = {0, 0, 0}, phi_q[3] = {0, 0, 0};
   double z_qq[3][3] = {}, phi_qq[3][3] = {};
   WheelContact wheel[2];
+  double sample_y[2] = {0, 0};  ///< where on the rigid constraint each wheel's contact was taken [m] (rigid: y)
 };
 
 /// The rigid constraint in relative coordinates at u_L = u_R = y: each y-derivative split equally between u_L and
 /// u_R, so that the sums over u_L, u_R (the only combinations rigid rails see) are the y-derivatives.
 RelativeConstraint split(const ConstraintGeometry& g);
+
+/// z, phi as functions of v = (y_L, y_R, psi) from the rigid constraint sampled at y_L (`left`) and y_R (`right`):
+/// each wheel's axle-point height h_L = z + r0 + a phi, h_R = z + r0 - a phi (a: `half_spacing`) taken from its own
+/// sample, then z = (h_L + h_R)/2 - r0, phi = (h_L - h_R)/(2a):
+///     z = (Z_L + Z_R)/2 + a (Phi_L - Phi_R)/2,   phi = (Z_L - Z_R)/(2a) + (Phi_L + Phi_R)/2.
+/// The derivatives in the result are with respect to v; wheel i's contact is that of its own sample.
+RelativeConstraint combine_sides(const ConstraintGeometry& left, const ConstraintGeometry& right, double half_spacing);
 
 /// Limits of the geometry that end or change the motion (events of the time integration).
 struct GeometryLimits {
@@ -53,42 +61,19 @@ class GeometrySource {
   virtual ~GeometrySource() = default;
   /// The constraint at lateral displacement y [m] and yaw psi [rad]. Must be cheap and allocation-free.
   virtual void at(double y, double psi, ConstraintGeometry& out) const = 0;
-  /// The constraint for rails displaced independently (flexible rails). The default is option (a) of spec §2.3:
-  /// the rigid constraint at the mean displacement (u_L + u_R)/2, exact only for u_L = u_R (with unequal rail
-  /// deflections the normal forces then do work); sources that know each wheel-rail pair override it.
-  virtual void at_relative(double u_left, double u_right, double psi, RelativeConstraint& out) const {
-    ConstraintGeometry g;
-    at(0.5 * (u_left + u_right), psi, g);
-    out = split(g);
-  }
-  /// True when at_relative treats the two rails independently (spec §2.3 option (b)).
-  virtual bool independent_rails() const { return false; }
+  /// The constraint for rails displaced independently (flexible rails, spec §2.3 option (b)). The default builds
+  /// it from the rigid constraint (docs/model.md §5.1): wheel i's contact and axle-point height are those of the
+  /// rigid constraint at y_i, where y_i is u_i shifted by the difference between the actual roll and the rigid
+  /// roll at y_i (rolling moves a contact laterally by r0 phi): y_i + r0 Phi(y_i) = u_i + r0 phi, and z, phi
+  /// follow from combine_sides. Exact for u_L = u_R (then y_i = y), derivatives exact by implicit
+  /// differentiation. `fixed_side` >= 0 holds that side's sample at `fixed_y` (two-point contact at a jump).
+  virtual void at_relative(double u_left, double u_right, double psi, RelativeConstraint& out, int fixed_side = -1,
+                           double fixed_y = 0) const;
+  /// Half the lateral distance of the centred contacts [m] (the default evaluates at(0, 0)).
+  virtual double centred_half_spacing() const;
   virtual GeometryLimits limits() const = 0;
   /// Nominal rolling radius r0 [m] (the centred rolling radius).
   virtual double nominal_radius() const = 0;
 };
-
-inline RelativeConstraint split(const ConstraintGeometry& g) {
-  RelativeConstraint r;
-  r.z = g.z;
-  r.phi = g.phi;
-  r.z_q[0] = r.z_q[1] = 0.5 * g.z_y;
-  r.phi_q[0] = r.phi_q[1] = 0.5 * g.phi_y;
-  r.z_q[2] = g.z_psi;
-  r.phi_q[2] = g.phi_psi;
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) {
-      r.z_qq[i][j] = 0.25 * g.z_yy;
-      r.phi_qq[i][j] = 0.25 * g.phi_yy;
-    }
-    r.z_qq[i][2] = r.z_qq[2][i] = 0.5 * g.z_ypsi;
-    r.phi_qq[i][2] = r.phi_qq[2][i] = 0.5 * g.phi_ypsi;
-  }
-  r.z_qq[2][2] = g.z_psipsi;
-  r.phi_qq[2][2] = g.phi_psipsi;
-  r.wheel[0] = g.wheel[0];
-  r.wheel[1] = g.wheel[1];
-  return r;
-}
 
 }  // namespace wheelset::dynamics

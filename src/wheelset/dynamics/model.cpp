@@ -49,9 +49,7 @@ WheelsetModel::WheelsetModel(ModelConfig config, std::shared_ptr<const GeometryS
   }
   law_ = contact::make_creep_law(config_.contact.law);
   r0_ = geometry_->nominal_radius();
-  ConstraintGeometry g;
-  geometry_->at(0.0, 0.0, g);
-  a0_ = 0.5 * (g.wheel[0].axial + g.wheel[1].axial);
+  a0_ = geometry_->centred_half_spacing();
   limits_ = geometry_->limits();
 }
 
@@ -111,6 +109,7 @@ void WheelsetModel::constraint(const double u[2], double psi, RelativeConstraint
     ConstraintGeometry c;
     geometry_->at(u[0], psi, c);
     g = split(c);
+    g.sample_y[0] = g.sample_y[1] = u[0];
   } else {
     geometry_->at_relative(u[0], u[1], psi, g);
   }
@@ -120,14 +119,24 @@ void WheelsetModel::locked_constraint(int k, const double u[2], double psi, Rela
                                       RelativeConstraint& flange) const {
   const double yf = k == 0 ? limits_.flange_onset_left : limits_.flange_onset_right;
   const double s = k == 0 ? 1.0 : -1.0, eps = 1e-9;
-  // Rigid rails: both relative displacements are y and both are locked.
-  double v[2] = {u[0], u[1]};
-  if (!config_.rails.flexible) v[0] = v[1] = yf - s * eps;
-  else v[k] = yf - s * eps;
-  constraint(v, psi, tread);
-  if (!config_.rails.flexible) v[0] = v[1] = yf + s * eps;
-  else v[k] = yf + s * eps;
-  constraint(v, psi, flange);
+  for (const double side : {-1.0, 1.0}) {
+    RelativeConstraint& g = side < 0 ? tread : flange;
+    if (config_.rails.flexible) {
+      // Wheel k's contact is held at the jump; the other wheel's follows u of its rail.
+      geometry_->at_relative(u[0], u[1], psi, g, k, yf + side * s * eps);
+    } else {  // rigid rails: y itself is at the jump
+      const double v[2] = {yf + side * s * eps, 0};
+      constraint(v, psi, g);
+    }
+  }
+}
+
+double WheelsetModel::contact_position(int k, const double* x) const {
+  if (!config_.rails.flexible) return x[kY];
+  RelativeConstraint g;
+  const double u[2] = {x[kY] - x[kRailL], x[kY] - x[kRailR]};
+  geometry_->at_relative(u[0], u[1], x[kPsi], g);
+  return g.sample_y[k];
 }
 
 WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x) const {

@@ -103,6 +103,10 @@ class WheelsetModel {
   /// flange; if the flange impulse would pull, it stays on the tread. Modifies the velocities in x.
   JumpImpact jump_impact(int k, double* x) const;
 
+  /// Where wheel k's contact is on the rigid contact geometry (y of the rigid table; rigid rails: y): the
+  /// position compared with the contact jumps and climb limits (events).
+  double contact_position(int k, const double* x) const;
+
   /// Normalised lateral force sum(F_y)/(mu W) and yaw moment sum(M_z)/(mu W a) (spec §7.3).
   double normalized_lateral_force(const Evaluation& e) const;
   double normalized_yaw_moment(const Evaluation& e) const;

@@ -33,6 +33,8 @@ TableGeometry::TableGeometry(std::shared_ptr<const geometry::ContactTable> table
   limits_.climb_right = or_default(R.climb_limit_y, table_->y_min());
   limits_.max_flange_angle_left = or_default(L.max_contact_angle, 0.0);
   limits_.max_flange_angle_right = or_default(R.max_contact_angle, 0.0);
+  const geometry::TableSample c = table_->at(0.0);
+  half_spacing_ = 0.5 * (c.wheel[0].contact[0].a + c.wheel[1].contact[0].a);
 }
 
 void TableGeometry::at(double y, double psi, ConstraintGeometry& g) const {

@@ -19,6 +19,7 @@ class TableGeometry final : public GeometrySource {
   TableGeometry(std::shared_ptr<const geometry::ContactTable> table, const contact::Elastic& elastic);
   void at(double y, double psi, ConstraintGeometry& out) const override;
   GeometryLimits limits() const override { return limits_; }
+  double centred_half_spacing() const override { return half_spacing_; }
   double nominal_radius() const override { return table_->info().r0; }
   const geometry::ContactTable& table() const { return *table_; }
 
@@ -27,6 +28,7 @@ class TableGeometry final : public GeometrySource {
   contact::HertzCoefficientTable hertz_;
   double E_star_ = 0;
   GeometryLimits limits_;
+  double half_spacing_ = 0;
 };
 
 }  // namespace wheelset::dynamics

@@ -59,7 +59,9 @@ class WheelsetOde final : public OdeSystem {
     const bool single = mode == ContactMode::single;
     for (int c = 0; c < 2; ++c) g[c] = (ok ? scratch_.contact[c].N : N_[c]) / W;
     if (!opt_.stop_on_wheel_lift && single) g[0] = g[1] = 1.0;
-    const double uL = relative_y(0, x), uR = relative_y(1, x);
+    // Where each wheel's contact is on the contact geometry (flexible rails: see WheelsetModel::contact_position).
+    const double uL = ok ? scratch_.g.sample_y[0] : model_.contact_position(0, x);
+    const double uR = ok ? scratch_.g.sample_y[1] : model_.contact_position(1, x);
     g[2] = single ? uL - lim_.flange_onset_left : 1.0;
     g[3] = single ? lim_.flange_onset_right - uR : 1.0;
     g[4] = opt_.stop_on_climb ? uL - lim_.climb_left : -1.0;
@@ -77,11 +79,6 @@ class WheelsetOde final : public OdeSystem {
     N_[0] = Nl;
     N_[1] = Nr;
     N_[2] = Nextra;
-  }
-  /// u_k = y - y_rk: the wheelset's lateral displacement relative to rail k (rigid rails: y).
-  double relative_y(int k, const double* x) const {
-    if (!model_.config().rails.flexible) return x[dynamics::kY];
-    return x[dynamics::kY] - x[k == 0 ? dynamics::kRailL : dynamics::kRailR];
   }
   ContactMode mode = ContactMode::single;
   long evaluations = 0, iterations = 0;
@@ -139,7 +136,12 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
   auto place = [&](int k, double side) {
     const double s = k == 0 ? 1.0 : -1.0;
     const double yf = k == 0 ? lim.flange_onset_left : lim.flange_onset_right;
-    x[dynamics::kY] += yf + side * s * 1e-9 - ode.relative_y(k, x.data());
+    const double target = yf + side * s * 1e-9;
+    for (int it = 0; it < 20; ++it) {
+      const double miss = target - model.contact_position(k, x.data());
+      x[dynamics::kY] += miss;
+      if (std::abs(miss) < 1e-13) break;
+    }
   };
   // The contact of wheel k jumps (tread <-> flange): plastic impact, then two-point contact if it holds.
   Evaluation probe;
@@ -210,7 +212,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
         // root of N next to a jump is the jump.
         for (int w : {0, 1}) {
           const double yf = w == 0 ? lim.flange_onset_left : lim.flange_onset_right;
-          const bool near_jump = std::abs(ode.relative_y(w, x.data()) - yf) < 1e-6 && (fired(0) != 0 || fired(1) != 0);
+          const bool near_jump = std::abs(model.contact_position(w, x.data()) - yf) < 1e-6 && (fired(0) != 0 || fired(1) != 0);
           if (fired(2 + w) == 0 && !near_jump) continue;
           jumped = true;
           if (fired(2 + w) > 0) res.events.push_back({t, "flange_contact_begin", w == 0 ? "left" : "right"});

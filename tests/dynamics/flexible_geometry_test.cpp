@@ -1,0 +1,55 @@
+// The constraint of flexible rails built from the rigid constraint of each side (combine_sides, spec §2.3
+// option (b)) against the exact constraint of a cone on two independently displaced knife edges.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <array>
+
+#include "dynamics/cone_knife_edge.hpp"
+#include "wheelset/dynamics/geometry_source.hpp"
+
+namespace wheelset::dynamics {
+namespace {
+
+constexpr double lambda = 0.05, r0 = 0.42, a0 = 0.75;
+
+TEST(CombineSides, EqualDisplacementsGiveTheRigidConstraint) {
+  const test::ConeOnKnifeEdges cone(lambda, r0, a0);
+  ConstraintGeometry g;
+  cone.at(0.004, 0.003, g);
+  const RelativeConstraint r = combine_sides(g, g, 0.7);  // any half spacing: exact at u_L = u_R
+  EXPECT_NEAR(r.z, g.z, 1e-15);
+  EXPECT_NEAR(r.phi, g.phi, 1e-15);
+  EXPECT_NEAR(r.z_q[0] + r.z_q[1], g.z_y, 1e-14);
+  EXPECT_NEAR(r.phi_q[0] + r.phi_q[1], g.phi_y, 1e-14);
+  EXPECT_NEAR(r.z_qq[0][0] + 2 * r.z_qq[0][1] + r.z_qq[1][1], g.z_yy, 1e-12);
+  EXPECT_NEAR(r.phi_qq[0][2] + r.phi_qq[1][2], g.phi_ypsi, 1e-12);
+  EXPECT_NEAR(r.z_qq[2][2], g.z_psipsi, 1e-12);
+}
+
+TEST(CombineSides, UnequalDisplacementsMatchTheExactConstraint) {
+  const test::ConeOnKnifeEdges cone(lambda, r0, a0);
+  for (const auto& [uL, uR, psi] : {std::array{0.003, 0.002, 0.0}, std::array{0.006, 0.0045, 0.003},
+                                    std::array{-0.002, -0.004, -0.002}}) {
+    RelativeConstraint exact, approx;
+    cone.at_relative(uL, uR, psi, exact);
+    cone.GeometrySource::at_relative(uL, uR, psi, approx);
+    // The per-side construction keeps the first-order roll coupling (the contact shift r0 phi) but not the
+    // second-order one, so z, phi and their gradients agree to a few 0.1 % (measured: z 0.03-0.13 %, z_q 0.13-0.27 %,
+    // phi_q 0.3-0.8 %). The split of the Hessian between u_L and u_R is not reproduced (the exact cone has
+    // z_LL = z_LR = z_RR, the construction z_LR ~ 0), only its rigid sum z_yy.
+    EXPECT_NEAR(approx.z, exact.z, 2e-3 * std::abs(exact.z));
+    EXPECT_NEAR(approx.phi, exact.phi, 2e-3 * std::abs(exact.phi));
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR(approx.z_q[i], exact.z_q[i], 5e-3 * std::abs(exact.z_q[i])) << i;
+      EXPECT_NEAR(approx.phi_q[i], exact.phi_q[i], 1e-2 * std::abs(exact.phi_q[i])) << i;
+    }
+    auto rigid_sum = [](const double h[3][3]) { return h[0][0] + 2 * h[0][1] + h[1][1]; };
+    EXPECT_NEAR(rigid_sum(approx.z_qq), rigid_sum(exact.z_qq), 1e-2 * rigid_sum(exact.z_qq));
+    // The rolling shift moves each side's sample off u_i.
+    EXPECT_GT(std::abs(approx.sample_y[0] - uL), 1e-7);
+  }
+}
+
+}  // namespace
+}  // namespace wheelset::dynamics
