@@ -39,7 +39,7 @@ struct ContactState {
 
 /// One evaluation of the model: the derivatives and every quantity reported as output.
 struct Evaluation {
-  ConstraintGeometry g;
+  RelativeConstraint g;
   ContactMode mode = ContactMode::single;
   int contacts = 2;              ///< active contacts
   ContactState contact[3];       ///< [0] left wheel, [1] right wheel, [2] in two-point contact the tread contact of
@@ -103,11 +103,21 @@ class WheelsetModel {
   /// flange; if the flange impulse would pull, it stays on the tread. Modifies the velocities in x.
   JumpImpact jump_impact(int k, double* x) const;
 
+  /// Where wheel k's contact is on the rigid contact geometry (y of the rigid table; rigid rails: y): the
+  /// position compared with the contact jumps and climb limits (events).
+  double contact_position(int k, const double* x) const;
+
   /// Normalised lateral force sum(F_y)/(mu W) and yaw moment sum(M_z)/(mu W a) (spec §7.3).
   double normalized_lateral_force(const Evaluation& e) const;
   double normalized_yaw_moment(const Evaluation& e) const;
 
  private:
+  /// The constraint at relative displacements u (rigid rails: u[0] = y, u[1] ignored).
+  void constraint(const double u[2], double psi, RelativeConstraint& g) const;
+  /// Both sides of the contact jump of wheel k, u_k at the jump (rigid rails: y at the jump).
+  void locked_constraint(int k, const double u[2], double psi, RelativeConstraint& tread,
+                         RelativeConstraint& flange) const;
+
   ModelConfig config_;
   std::shared_ptr<const GeometrySource> geometry_;
   track::Track track_;
