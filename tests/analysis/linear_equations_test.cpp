@@ -95,12 +95,12 @@ ConeGeometry cone_geometry(const test::ConeOnKnifeEdges& c) {
   // z ~ 5e-9 m at these steps: round-off (1e-16 m) and truncation of the second differences both ~1e-9 relative.
   const double hy = 3e-4, hp = 3e-4;
   double z0, p0, zp, pp, zm, pm, zq, pq, zr, pr;
-  dynamics::ConstraintGeometry g0, gp, gm;
-  c.solve(0, 0, z0, p0, &g0);
-  c.solve(hy, 0, zp, pp, &gp);
-  c.solve(-hy, 0, zm, pm, &gm);
-  c.solve(0, hp, zq, pq);
-  c.solve(0, -hp, zr, pr);
+  dynamics::RelativeConstraint g0, gp, gm;
+  c.solve(0, 0, 0, z0, p0, &g0);
+  c.solve(hy, hy, 0, zp, pp, &gp);
+  c.solve(-hy, -hy, 0, zm, pm, &gm);
+  c.solve(0, 0, hp, zq, pq);
+  c.solve(0, 0, -hp, zr, pr);
   ConeGeometry k;
   k.delta0 = g0.wheel[0].delta;
   k.a = g0.wheel[0].axial;

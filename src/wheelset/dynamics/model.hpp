@@ -2,10 +2,10 @@
 // Nagurka's non-linear wheelset model (spec model.md §1-§5, corrections §0.4; docs/model.md §5).
 // Degrees of freedom: lateral displacement y, yaw psi, spin perturbation beta (absolute axle spin
 // omega_2 = V/r0 + beta) and, for flexible rails, each rail's lateral displacement. Vertical displacement z and
-// roll phi follow from the contact constraint z(u, psi), phi(u, psi) with u the wheelset displacement relative to
-// the rails. In every evaluation the normal forces are solved together with the lateral and yaw accelerations
-// (and the rail accelerations) from the lateral, vertical, roll and yaw equations, iterating because the creep
-// forces depend on the normal forces.
+// roll phi follow from the contact constraint z(u_L, u_R, psi), phi(u_L, u_R, psi) with u_i the wheelset
+// displacement relative to rail i. In every evaluation the normal forces are solved together with the lateral
+// and yaw accelerations (and the rail accelerations) from the lateral, vertical, roll and yaw equations,
+// iterating because the creep forces depend on the normal forces.
 
 #include <Eigen/Dense>
 #include <memory>
@@ -83,8 +83,7 @@ class WheelsetModel {
 
   /// Evaluates the derivatives at (t, x) in contact `mode`. `N_guess` holds the starting normal forces of the
   /// iteration (per contact) and receives the converged ones. Returns false (and e.converged = false) when the
-  /// iteration fails. In a two-point mode, x[kY] must be at the wheel's contact jump and the lateral velocity
-  /// relative to the rails zero.
+  /// iteration fails. In a two-point mode, the wheel's contact must be at its jump and u_k' = y' - y_rk' zero.
   bool evaluate(double t, const double* x, double* dxdt, Evaluation& e, double N_guess[3],
                 ContactMode mode = ContactMode::single) const;
 
@@ -97,8 +96,8 @@ class WheelsetModel {
   /// The wheelset reaches the contact jump of wheel k (0 left, 1 right), where tread and flange touch together,
   /// with a velocity that the new contact does not allow: a plastic impact (docs/model.md §5.6). The candidate
   /// post-impact velocities are the kinetic-energy-metric projections of the pre-impact velocity of
-  /// q = (y, z, phi, psi) onto the velocities each contact set allows: two-point contact (u locked, only psi free),
-  /// flange only, tread only: q+ = J (J^T M J)^-1 J^T M q-. Two-point contact is taken if its impulses on tread and
+  /// Q = (y, z, phi, psi[, y_rL, y_rR]) onto the velocities each contact set allows: two-point contact (u_k locked),
+  /// flange only, tread only: Q+ = J (J^T M J)^-1 J^T M Q-. Two-point contact is taken if its impulses on tread and
   /// flange are both compressive; if the tread impulse would pull, the wheel leaves the tread and rides up the
   /// flange; if the flange impulse would pull, it stays on the tread. Modifies the velocities in x.
   JumpImpact jump_impact(int k, double* x) const;
