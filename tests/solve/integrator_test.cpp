@@ -60,6 +60,39 @@ TEST(Integrator, LocatesEventsInsteadOfSteppingOverThem) {
   EXPECT_EQ(r.events[0], +1);
 }
 
+TEST(Integrator, OutputTimesBeforeAnEventInTheSameStepComeFirst) {
+  // Dense outputs every 0.01 s with steps much longer than that: the step that holds the root at pi/4 also holds
+  // output times before it. Those must be returned first, from that step's dense output (before the fix they were
+  // skipped and later extrapolated backwards from the restarted integrator, after the event).
+  Oscillator sys;
+  IntegratorOptions opt;
+  opt.rtol = 1e-6;  // steps of about 0.1 s
+  opt.atol = {1e-9, 1e-9};
+  Integrator in(sys, opt, 0.0, {1.0, 0.0});
+  std::vector<double> x;
+  double t_last = 0;
+  int outputs = 0, events = 0;
+  for (int k = 1; k <= 100;) {
+    const double tout = 0.01 * k;
+    const AdvanceResult r = in.advance(tout, x);
+    ASSERT_NE(r.status, AdvanceStatus::failure) << r.message;
+    EXPECT_GE(r.t, t_last);  // time never runs backwards
+    t_last = r.t;
+    if (r.status == AdvanceStatus::event) {
+      ++events;
+      EXPECT_NEAR(r.t, std::numbers::pi / 4, 1e-6);
+      in.reset(r.t, x);  // as the simulation does after handling an event
+      continue;
+    }
+    EXPECT_NEAR(r.t, tout, 1e-12);
+    EXPECT_NEAR(x[0], std::cos(2 * tout), 1e-5) << tout;
+    ++outputs;
+    ++k;
+  }
+  EXPECT_EQ(events, 1);
+  EXPECT_EQ(outputs, 100);
+}
+
 TEST(Integrator, AModelThatCannotBeEvaluatedIsAReportedFailureKeepingTheLastState) {
   struct Blowup : OdeSystem {
     int size() const override { return 1; }

@@ -47,6 +47,20 @@ struct Integrator::Impl {
   SUNLinearSolver LS = nullptr;
   bool implicit = false;
   int n = 0;
+  // A root found in a step that also passes the requested output time: the output comes first (dense output of
+  // that step), the event at the next call.
+  bool pending = false;
+  double pending_t = 0;
+  std::vector<double> pending_x;
+  std::vector<int> pending_events;
+
+  bool dense_output(double t, std::vector<double>& x) {
+    const int flag = implicit ? ARKStepGetDky(mem, t, 0, out) : ERKStepGetDky(mem, t, 0, out);
+    if (flag != ARK_SUCCESS) return false;
+    const double* yo = N_VGetArrayPointer(out);
+    x.assign(yo, yo + n);
+    return true;
+  }
 
   explicit Impl(OdeSystem& s, const IntegratorOptions& o) : sys(s), opt(o) {}
   ~Impl() {
@@ -144,13 +158,28 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
   // accessor for it); output times are reached by ARKODE's dense output, so they never shorten the steps.
   Impl& m = *impl_;
   AdvanceResult r;
+  if (m.pending) {
+    if (tout < m.pending_t && m.dense_output(tout, x)) {
+      r.t = tout;
+      return r;
+    }
+    m.pending = false;
+    r.status = AdvanceStatus::event;
+    r.t = m.pending_t;
+    x = m.pending_x;
+    r.events = m.pending_events;
+    reset(r.t, x);
+    return r;
+  }
   long steps = 0;
   for (;;) {
     if (m.t_internal >= tout) {
-      const int dky = m.implicit ? ARKStepGetDky(m.mem, tout, 0, m.out) : ERKStepGetDky(m.mem, tout, 0, m.out);
-      const double* yo = N_VGetArrayPointer(dky == ARK_SUCCESS ? m.out : m.y);
-      x.assign(yo, yo + m.n);
-      r.t = dky == ARK_SUCCESS ? tout : m.t_internal;
+      r.t = tout;
+      if (!m.dense_output(tout, x)) {
+        const double* yo = N_VGetArrayPointer(m.y);
+        x.assign(yo, yo + m.n);
+        r.t = m.t_internal;
+      }
       return r;
     }
     if (++steps > m.opt.max_steps) {
@@ -169,12 +198,21 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
     }
     if (flag == ARK_ROOT_RETURN) {
       // y holds the state at the root; the internal state is past it and is reset by the caller if needed.
+      const double* yv = N_VGetArrayPointer(m.y);
+      std::vector<int> events(static_cast<std::size_t>(m.sys.num_events()), 0);
+      if (m.implicit) ARKStepGetRootInfo(m.mem, events.data()); else ERKStepGetRootInfo(m.mem, events.data());
+      if (t > tout && m.dense_output(tout, x)) {  // the output time lies before the root: deliver it first
+        m.pending = true;
+        m.pending_t = t;
+        m.pending_x.assign(yv, yv + m.n);
+        m.pending_events = std::move(events);
+        r.t = tout;
+        return r;
+      }
       r.status = AdvanceStatus::event;
       r.t = t;
-      const double* yv = N_VGetArrayPointer(m.y);
       x.assign(yv, yv + m.n);
-      r.events.assign(static_cast<std::size_t>(m.sys.num_events()), 0);
-      if (m.implicit) ARKStepGetRootInfo(m.mem, r.events.data()); else ERKStepGetRootInfo(m.mem, r.events.data());
+      r.events = std::move(events);
       reset(t, x);
       return r;
     }
@@ -198,6 +236,7 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
 
 void Integrator::reset(double t, const std::vector<double>& x) {
   Impl& m = *impl_;
+  m.pending = false;
   std::copy(x.begin(), x.end(), N_VGetArrayPointer(m.y));
   N_VScale(1.0, m.y, m.last);
   m.t_internal = t;
