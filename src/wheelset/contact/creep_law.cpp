@@ -28,7 +28,7 @@ void validate_input(const Creepage& s, const ContactInput& c) {
 
 namespace {
 CreepForce linear_forces(const Creepage& s, const ContactInput& c) {
-  const CreepStiffness f = creep_stiffness(c.a, c.b, c.elastic.G, kalker_coefficients(c.a / c.b, c.elastic.nu));
+  const CreepStiffness f = creep_stiffness(c.a, c.b, c.elastic.G, kalker_of(c));
   return {-f.f11 * s.xi, -f.f22 * s.eta - f.f23 * s.phi, f.f23 * s.eta - f.f33 * s.phi};
 }
 }  // namespace

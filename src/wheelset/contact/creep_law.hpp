@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "wheelset/contact/elastic.hpp"
+#include "wheelset/contact/kalker.hpp"
 
 namespace wheelset::contact {
 
@@ -29,7 +30,15 @@ struct ContactInput {
   Elastic elastic;   ///< combined G [Pa] and nu [-]
   double mu = 0.3;   ///< friction coefficient [-], >= 0 (at zero slip velocity for laws with falling friction)
   double speed = 0;  ///< rolling speed V [m/s], >= 0; only used for velocity-dependent friction
+  /// Kalker's coefficients at a/b and nu, when the caller has them (a model evaluating one contact at several
+  /// loads: a/b does not change with N); null: the law looks them up.
+  const KalkerCoefficients* kalker = nullptr;
 };
+
+/// Kalker's coefficients of contact c: the caller's, or looked up at a/b and nu.
+inline KalkerCoefficients kalker_of(const ContactInput& c) {
+  return c.kalker ? *c.kalker : kalker_coefficients(c.a / c.b, c.elastic.nu);
+}
 
 struct CreepForce {
   double Fx = 0;  ///< longitudinal creep force on the wheel [N]

@@ -62,7 +62,7 @@ Fastsim::Fastsim(const FastsimOptions& options) : options_(options) {
 CreepForce Fastsim::evaluate(const Creepage& s, const ContactInput& c) const {
   if (c.N <= 0) return {};
   return evaluate_with_flexibilities(
-      s, c, fastsim_flexibilities(c.a, c.b, c.elastic.G, kalker_coefficients(c.a / c.b, c.elastic.nu)));
+      s, c, fastsim_flexibilities(c.a, c.b, c.elastic.G, kalker_of(c)));
 }
 
 namespace {

@@ -45,7 +45,7 @@ CreepForce Polach::evaluate(const Creepage& s, const ContactInput& c) const {
 
   const double mu = friction(c.mu, sC * c.speed);
   if (!(mu > 0.0)) return {};  // A = 0 and exp(-B w) underflowed: no friction left
-  const KalkerCoefficients k = kalker_coefficients(a / b, c.elastic.nu);
+  const KalkerCoefficients k = kalker_of(c);
 
   CreepForce F;
   // Longitudinal/lateral resultant [P99, P05].

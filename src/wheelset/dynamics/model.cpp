@@ -248,6 +248,15 @@ WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x) const {
 
 bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation& e, double N_guess[3],
                              ContactMode mode) const {
+  NormalForceMemory memory;
+  std::copy(N_guess, N_guess + 3, memory.N);
+  const bool ok = evaluate(t, x, dxdt, e, memory, mode);
+  if (ok) std::copy(memory.N, memory.N + 3, N_guess);
+  return ok;
+}
+
+bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation& e, NormalForceMemory& memory,
+                             ContactMode mode) const {
   const Inertia& in = config_.inertia;
   const double m = in.mass, Ix = in.roll_inertia, Iz = in.yaw_inertia, Iy = in.spin_inertia;
   const double V = config_.speed;
@@ -420,11 +429,14 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   const Eigen::PartialPivLU<Mat> lu(A);
 
   const double tol = config_.contact.normal_tolerance * W;
-  double N[3] = {N_guess[0], N_guess[1], N_guess[2]};
   Vec sol(n);
   Vector3d T[3];
   e.converged = false;
-  int it = 0;
+  // Kalker's coefficients depend on the ellipse's shape a/b = ka/kb only, not on N: once per evaluation.
+  contact::KalkerCoefficients kalker[3];
+  for (int c = 0; c < nc; ++c)
+    kalker[c] = contact::kalker_coefficients(e.contact[c].geometry.ka / e.contact[c].geometry.kb,
+                                             config_.contact.elastic.nu);
   auto solve_for = [&](const double Nin[3], double Nout[3]) {
     Vector3d T_sum = Vector3d::Zero(), M_T = Vector3d::Zero();
     for (int c = 0; c < nc; ++c) {
@@ -438,6 +450,7 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
       ci.elastic = config_.contact.elastic;
       ci.mu = cs.geometry.flange ? config_.contact.mu_flange : config_.contact.mu_tread;
       ci.speed = V;
+      ci.kalker = &kalker[c];
       const contact::CreepForce F = ci.mu > 0 ? law_->evaluate({cs.xi, cs.eta, cs.spin}, ci) : contact::CreepForce{};
       cs.Fx = F.Fx;
       cs.Fy = F.Fy;
@@ -463,45 +476,66 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
     for (int c = 0; c < nc; ++c) Nout[c] = sol(iN + c);
   };
 
-  // Fixed-point iteration on N, switching to Newton (forward-difference Jacobian) if it does not contract.
-  double Nn[3] = {0, 0, 0};
-  double prev_res = 1e300;
-  bool newton = false;
-  for (it = 1; it <= config_.contact.max_iterations; ++it) {
-    solve_for(N, Nn);
-    double r[3] = {0, 0, 0}, res = 0;
-    for (int c = 0; c < nc; ++c) {
-      r[c] = Nn[c] - N[c];
-      res = std::max(res, std::abs(r[c]));
-    }
+  // Quasi-Newton iteration on F(N) = G(N) - N, G(N) the normal forces of the linear solve with the creep forces at
+  // N: N <- N - H F, with Broyden's update of H ~ (dF/dN)^-1, starting from the H of the previous evaluation (the
+  // first time -I: the plain fixed point). A step that does not reduce |F| rebuilds H from a forward-difference
+  // Jacobian and is retried. Every solve counts as an iteration.
+  using V3 = Eigen::Vector3d;
+  Eigen::Matrix3d H = memory.contacts == nc ? memory.H : Eigen::Matrix3d(-Eigen::Matrix3d::Identity());
+  auto residual = [&](const V3& Nin, V3& F) {
+    double Nout[3];
+    solve_for(Nin.data(), Nout);
+    F = V3::Zero();
+    for (int c = 0; c < nc; ++c) F(c) = Nout[c] - Nin(c);
+  };
+  V3 Nv = V3::Zero(), F;
+  for (int c = 0; c < nc; ++c) Nv(c) = memory.N[c];
+  residual(Nv, F);
+  int it = 1;
+  bool fresh = false;  // H was just rebuilt from differences: take its step whatever it gives
+  for (;;) {
+    const double res = F.cwiseAbs().maxCoeff();
     if (!std::isfinite(res)) break;
     if (res < tol) {
       e.converged = true;
       break;
     }
-    if (!newton && res > 0.5 * prev_res) newton = true;
-    prev_res = res;
-    if (!newton) {
-      std::copy(Nn, Nn + 3, N);
+    if (it >= config_.contact.max_iterations) break;
+    V3 step = V3::Zero();
+    step.head(nc) = -(H.topLeftCorner(nc, nc) * F.head(nc));
+    const V3 Nn = Nv + step;
+    V3 Fn;
+    residual(Nn, Fn);
+    ++it;
+    if (!fresh && !(Fn.cwiseAbs().maxCoeff() < res)) {
+      const double h = 1e-6 * W;
+      Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+      for (int j = 0; j < nc && it < config_.contact.max_iterations; ++j, ++it) {
+        V3 Np = Nv, Fp;
+        Np(j) += h;
+        residual(Np, Fp);
+        J.col(j).head(nc) = (Fp - F).head(nc) / h;
+      }
+      H = J.inverse();
+      fresh = true;
+      residual(Nv, F);  // sol back at Nv
+      ++it;
       continue;
     }
-    const double h = 1e-6 * W;
-    Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
-    for (int j = 0; j < nc; ++j) {
-      double Np[3] = {N[0], N[1], N[2]}, Gp[3];
-      Np[j] += h;
-      solve_for(Np, Gp);
-      for (int c = 0; c < nc; ++c) J(c, j) = (Gp[c] - Np[c] - r[c]) / h;
-    }
-    const Eigen::Vector3d d = J.topLeftCorner(nc, nc).partialPivLu().solve(Eigen::Vector3d(r[0], r[1], r[2]).head(nc));
-    if (!d.allFinite()) break;
-    for (int c = 0; c < nc; ++c) N[c] -= d(c);
+    fresh = false;
+    const V3 dF = Fn - F;
+    const double d = step.dot(H * dF);
+    if (std::abs(d) > 0) H += (step - H * dF) * (step.transpose() * H) / d;
+    Nv = Nn;
+    F = Fn;
   }
   e.iterations = it;
   if (!e.converged) return false;
-  std::copy(Nn, Nn + 3, N);
-  solve_for(N, Nn);  // creep forces and accelerations consistent with the converged N
-  std::copy(N, N + 3, N_guess);
+  // sol, the creep forces and the accelerations are those of the accepted Nv (its residual is below tol).
+  double N[3] = {Nv(0), Nv(1), Nv(2)};
+  std::copy(N, N + 3, memory.N);
+  memory.H = H;
+  memory.contacts = nc;
 
   e.ydd = has_ydd ? sol(iy) : 0.0;
   e.psidd = sol(ipsi);

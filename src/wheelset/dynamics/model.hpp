@@ -57,6 +57,14 @@ struct Evaluation {
   double energy = 0;             ///< mechanical energy (kinetic + potential of gravity and of the cg load) [J]
 };
 
+/// What the normal-force iteration carries from one evaluation to the next (docs/model.md §5.4): the normal
+/// forces (the next starting guess) and Broyden's approximation of the inverse Jacobian of the iteration.
+struct NormalForceMemory {
+  double N[3] = {0, 0, 0};  ///< [N], per contact
+  Eigen::Matrix3d H = -Eigen::Matrix3d::Identity();
+  int contacts = 0;         ///< how many contacts H belongs to (0: no H yet)
+};
+
 struct ModelConfig {
   Inertia inertia;
   ContactModel contact;
@@ -85,6 +93,10 @@ class WheelsetModel {
   /// iteration (per contact) and receives the converged ones. Returns false (and e.converged = false) when the
   /// iteration fails. In a two-point mode, the wheel's contact must be at its jump and u_k' = y' - y_rk' zero.
   bool evaluate(double t, const double* x, double* dxdt, Evaluation& e, double N_guess[3],
+                ContactMode mode = ContactMode::single) const;
+  /// The same, carrying the iteration's memory from one evaluation to the next (fewer iterations in a time
+  /// integration).
+  bool evaluate(double t, const double* x, double* dxdt, Evaluation& e, NormalForceMemory& memory,
                 ContactMode mode = ContactMode::single) const;
 
   /// What a contact-jump impact leads to.

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "wheelset/core/error.hpp"
@@ -46,18 +47,22 @@ class WheelsetOde final : public OdeSystem {
  public:
   WheelsetOde(const WheelsetModel& m, const SimulationOptions& o) : model_(m), opt_(o), dx_(9) {
     const double W = m.axle_load();
-    N_[0] = N_[1] = 0.5 * W;
-    N_[2] = 0;
+    memory_.N[0] = memory_.N[1] = 0.5 * W;
+    memory_.N[2] = 0;
     lim_ = m.geometry().limits();
   }
   int size() const override { return model_.state_size(); }
-  bool rhs(double t, const double* x, double* dxdt) override { return eval(t, x, dxdt, scratch_); }
+  bool rhs(double t, const double* x, double* dxdt) override {
+    const bool ok = cached_eval(t, x);
+    std::copy(dx_.begin(), dx_.begin() + size(), dxdt);
+    return ok;
+  }
   int num_events() const override { return kEvents; }
   void events(double t, const double* x, double* g) override {
-    const bool ok = eval(t, x, dx_.data(), scratch_);
+    const bool ok = cached_eval(t, x);
     const double W = model_.axle_load();
     const bool single = mode == ContactMode::single;
-    for (int c = 0; c < 2; ++c) g[c] = (ok ? scratch_.contact[c].N : N_[c]) / W;
+    for (int c = 0; c < 2; ++c) g[c] = (ok ? scratch_.contact[c].N : memory_.N[c]) / W;
     if (!opt_.stop_on_wheel_lift && single) g[0] = g[1] = 1.0;
     // Where each wheel's contact is on the contact geometry (flexible rails: see WheelsetModel::contact_position).
     const double uL = ok ? scratch_.g.sample_y[0] : model_.contact_position(0, x);
@@ -66,19 +71,33 @@ class WheelsetOde final : public OdeSystem {
     g[3] = single ? lim_.flange_onset_right - uR : 1.0;
     g[4] = opt_.stop_on_climb ? uL - lim_.climb_left : -1.0;
     g[5] = opt_.stop_on_climb ? lim_.climb_right - uR : -1.0;
-    g[6] = single ? 1.0 : (ok ? scratch_.contact[2].N : N_[2]) / W;
+    g[6] = single ? 1.0 : (ok ? scratch_.contact[2].N : memory_.N[2]) / W;
   }
   bool eval(double t, const double* x, double* dxdt, Evaluation& e) {
     ++evaluations;
-    const bool ok = model_.evaluate(t, x, dxdt, e, N_, mode);
+    const bool ok = model_.evaluate(t, x, dxdt, e, memory_, mode);
     iterations += e.iterations;
     return ok;
   }
+  /// ARKODE evaluates the events and the right-hand side at the same (t, x) after each step (the root check and
+  /// the next step's first stage or the dense output): one evaluation serves both.
+  bool cached_eval(double t, const double* x) {
+    const int n = size();
+    if (cache_valid_ && mode == cache_mode_ && t == cache_t_ && std::equal(x, x + n, cache_x_.begin()))
+      return cache_ok_;
+    cache_ok_ = eval(t, x, dx_.data(), scratch_);
+    cache_valid_ = true;
+    cache_mode_ = mode;
+    cache_t_ = t;
+    cache_x_.assign(x, x + n);
+    return cache_ok_;
+  }
   /// Starting guess for the normal forces after a change of mode.
   void guess(double Nl, double Nr, double Nextra) {
-    N_[0] = Nl;
-    N_[1] = Nr;
-    N_[2] = Nextra;
+    memory_.N[0] = Nl;
+    memory_.N[1] = Nr;
+    memory_.N[2] = Nextra;
+    memory_.contacts = 0;
   }
   ContactMode mode = ContactMode::single;
   long evaluations = 0, iterations = 0;
@@ -87,9 +106,13 @@ class WheelsetOde final : public OdeSystem {
   const WheelsetModel& model_;
   const SimulationOptions& opt_;
   dynamics::GeometryLimits lim_;
-  double N_[3];
+  dynamics::NormalForceMemory memory_;
   Evaluation scratch_;
   std::vector<double> dx_;
+  bool cache_valid_ = false, cache_ok_ = false;
+  ContactMode cache_mode_ = ContactMode::single;
+  double cache_t_ = 0;
+  std::vector<double> cache_x_;
 };
 
 }  // namespace
