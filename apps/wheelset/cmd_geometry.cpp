@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "wheelset/geometry/contact_search.hpp"
 #include "wheelset/geometry/side_table.hpp"
 #include "wheelset/io/atomic_file.hpp"
+#include "wheelset/io/case_geometry.hpp"
 #include "wheelset/io/toml_reader.hpp"
 #include "wheelset/profile/parametric.hpp"
 #include "wheelset/profile/read.hpp"
@@ -55,7 +57,8 @@ std::string data_dir() { return WHEELSET_SOURCE_DIR "/data/profiles"; }
 
 bool pre_inclined(const std::string& name) { return name == "uic60-1in40" || name == "en15302-a"; }
 
-profile::Profile wheel_profile(const std::string& v, const FileOptions& f) {
+/// The built-in wheels (also accepted as a case file's wheel values, beside those of docs/cases.md).
+std::optional<profile::Profile> builtin_wheel(const std::string& v) {
   if (v == "s1002") return profile::s1002_wheel();
   if (v == "aar-1in20") return profile::aar_1in20_wheel();
   if (v.rfind("cone:", 0) == 0) return profile::cone_wheel(std::stod(v.substr(5)));
@@ -63,36 +66,46 @@ profile::Profile wheel_profile(const std::string& v, const FileOptions& f) {
   if (v == "cone-1in40") return profile::cone_wheel(0.025);
   if (v.size() == 11 && v.rfind("en15302-", 0) == 0)
     return profile::read_profile(data_dir() + fmt::format("/wheel_EN15302_ref{}.txt", static_cast<char>(std::toupper(static_cast<unsigned char>(v[8])))));
-  if (!std::filesystem::exists(v))
-    throw InputError(fmt::format("wheel '{}': neither a built-in wheel (s1002, aar-1in20, cone-1in20, cone-1in40, "
-                                 "cone:<taper>, en15302-a/b/h/i) nor an existing file",
-                                 v));
-  profile::ReadOptions o;
-  o.kind = profile::ProfileKind::wheel;
-  if (!f.units.empty()) o.units = f.units;
-  if (!f.z.empty()) o.z_up = f.z == "up";
-  if (!f.inside.empty()) o.inside = f.inside == "-y" ? -1 : 1;
-  if (!std::isnan(f.taping_line)) o.taping_line = f.taping_line;
-  if (!std::isnan(f.flange_back)) o.flange_back = f.flange_back;
-  return profile::read_profile(v, o);
+  return std::nullopt;
 }
 
-profile::Profile rail_profile(const std::string& v, const FileOptions& f) {
+/// The built-in rails (also accepted as a case file's rail values, beside those of docs/cases.md).
+std::optional<profile::Profile> builtin_rail(const std::string& v) {
   if (v == "136re") return profile::arema_136re_rail();
   if (v == "132re") return profile::arema_132re_rail();
   if (v == "knife-edge") return profile::knife_edge_rail();
   if (v == "uic60-1in40") return profile::read_profile(data_dir() + "/rail_UIC60_MBench_v3_canted_1in40.txt");
   if (v == "en15302-a") return profile::read_profile(data_dir() + "/rail_EN15302_refA.txt");
+  return std::nullopt;
+}
+
+profile::ReadOptions read_options(const FileOptions& f, profile::ProfileKind kind) {
+  profile::ReadOptions o;
+  o.kind = kind;
+  if (!f.units.empty()) o.units = f.units;
+  if (!f.z.empty()) o.z_up = f.z == "up";
+  if (!f.inside.empty()) o.inside = f.inside == "-y" ? -1 : 1;
+  if (!std::isnan(f.taping_line)) o.taping_line = f.taping_line;
+  if (!std::isnan(f.flange_back)) o.flange_back = f.flange_back;
+  return o;
+}
+
+profile::Profile wheel_profile(const std::string& v, const FileOptions& f) {
+  if (auto p = builtin_wheel(v)) return std::move(*p);
+  if (!std::filesystem::exists(v))
+    throw InputError(fmt::format("wheel '{}': neither a built-in wheel (s1002, aar-1in20, cone-1in20, cone-1in40, "
+                                 "cone:<taper>, en15302-a/b/h/i) nor an existing file",
+                                 v));
+  return profile::read_profile(v, read_options(f, profile::ProfileKind::wheel));
+}
+
+profile::Profile rail_profile(const std::string& v, const FileOptions& f) {
+  if (auto p = builtin_rail(v)) return std::move(*p);
   if (!std::filesystem::exists(v))
     throw InputError(fmt::format("rail '{}': neither a built-in rail (136re, 132re, uic60-1in40, en15302-a, "
                                  "knife-edge) nor an existing file",
                                  v));
-  profile::ReadOptions o;
-  o.kind = profile::ProfileKind::rail;
-  if (!f.units.empty()) o.units = f.units;
-  if (!f.z.empty()) o.z_up = f.z == "up";
-  if (!f.inside.empty()) o.inside = f.inside == "-y" ? -1 : 1;
-  return profile::read_profile(v, o);
+  return profile::read_profile(v, read_options(f, profile::ProfileKind::rail));
 }
 
 double parse_inclination(const std::string& s) {
@@ -108,44 +121,64 @@ double parse_inclination(const std::string& s) {
   return v;
 }
 
-/// Reads the [geometry] section of a case file into the options (the keys of docs/cases.md; the lead's
-/// io/case_geometry.cpp reads the same keys for the dynamics).
-void apply_case(GeometryOptions& o) {
+/// The set-up and table options before the table is built, with the flange-back spacing or clearance asked for.
+struct Setup {
+  geometry::SetupInput in;
+  geometry::SearchOptions opt;
+  std::string rail_left, rail_right;  // as given: names or files
+  double clearance = unset, spacing = unset;
+};
+
+/// The set-up from the case file's [geometry] section, read by the io layer's reader of that section (the one
+/// the dynamics uses, io/case_geometry.hpp), with this command's built-in profiles and profile-file options.
+Setup case_setup(const GeometryOptions& o) {
   toml::table root = io::parse_toml_file(o.case_file);
   for (const auto& a : o.set) io::apply_override(root, a);
   io::Section top(root, "", o.case_file);
   auto g = top.table("geometry");
   if (!g) throw InputError(fmt::format("{}: no [geometry] section", o.case_file));
   io::Section& s = *g;
-  if (s.has("table"))
+  io::ProfileLookup lookup;
+  lookup.wheel = builtin_wheel;
+  lookup.rail = builtin_rail;
+  lookup.wheel_names = {"cone:<taper>", "en15302-a/b/h/i"};
+  lookup.rail_names = {"uic60-1in40", "en15302-a", "knife-edge"};
+  lookup.wheel_file = read_options(o.wheel_file, profile::ProfileKind::wheel);
+  lookup.rail_file = read_options(o.rail_file, profile::ProfileKind::rail);
+  io::GeometryDescription d = io::read_geometry_description(s, lookup);
+  if (!d.table.empty())
     throw InputError(fmt::format("{}: [geometry] gives a table file; 'wheelset geometry' computes tables from "
                                  "profiles",
                                  s.where("table")));
-  auto path_or_name = [&](const char* key, const std::string& fallback) {
-    if (!s.has(key)) return fallback;
-    const std::string v = s.string(key);
-    const auto p = s.file_path(key);
-    return std::filesystem::exists(p) ? p.string() : v;
-  };
-  o.wheel = path_or_name("wheel", "aar-1in20");
-  o.wheel_left = path_or_name("wheel_left", o.wheel);
-  o.wheel_right = path_or_name("wheel_right", o.wheel);
-  o.rail = path_or_name("rail", "136re");
-  o.rail_left = path_or_name("rail_left", o.rail);
-  o.rail_right = path_or_name("rail_right", o.rail);
-  o.r0 = s.positive("r0", "m", 0.42);
-  o.r0_left = s.positive("r0_left", "m", o.r0);
-  o.r0_right = s.positive("r0_right", "m", o.r0);
-  o.gauge = s.positive("gauge", "m", 1.4351);
-  o.gauge_depth = s.positive("gauge_depth", "m", 0.015875);
-  o.inclination = fmt::format("{:.17g}", s.in_range("inclination", "rad", -0.2, 0.2, std::atan(1.0 / 40)));
-  o.y_range = s.positive("y_range", "m", 0.03);
-  o.step = s.in_range("step", "m", 1e-6, 1e-3, 5e-5);
-  if (s.has("two_point_tolerance")) o.two_point_tolerance = s.positive("two_point_tolerance", "m");
-  if (s.has("flange_angle_threshold")) o.flange_angle_threshold = s.in_range("flange_angle_threshold", "rad", 0.1, 1.4);
-  if (s.has("flange_clearance")) o.clearance = s.positive("flange_clearance", "m");
-  if (s.has("flange_back_spacing")) o.spacing = s.positive("flange_back_spacing", "m");
-  if (std::isnan(o.spacing) && std::isnan(o.clearance)) o.spacing = 1.3462;
+  s.finish();
+  Setup u;
+  u.in = std::move(d.setup);
+  u.opt = d.search;
+  u.rail_left = d.rail_names[0];
+  u.rail_right = d.rail_names[1];
+  // Command-line values of these keys apply when the section does not give them (the other keys take the case
+  // file's defaults).
+  if (!s.has("two_point_tolerance") && !std::isnan(o.two_point_tolerance)) u.opt.two_point_tolerance = o.two_point_tolerance;
+  if (!s.has("flange_angle_threshold") && !std::isnan(o.flange_angle_threshold))
+    u.opt.flange_angle_threshold = o.flange_angle_threshold;
+  u.clearance = d.flange_clearance ? *d.flange_clearance : o.clearance;
+  u.spacing = s.has("flange_back_spacing") ? u.in.flange_back_spacing : o.spacing;
+  if (std::isnan(u.clearance) && std::isnan(u.spacing)) u.spacing = u.in.flange_back_spacing;  // the case default
+  return u;
+}
+
+/// The profiles, radii and inclination from the command line.
+Setup command_line_setup(GeometryOptions& o) {
+  Setup u;
+  const std::string wl = o.wheel_left.empty() ? o.wheel : o.wheel_left, wr = o.wheel_right.empty() ? o.wheel : o.wheel_right;
+  u.rail_left = o.rail_left.empty() ? o.rail : o.rail_left;
+  u.rail_right = o.rail_right.empty() ? o.rail : o.rail_right;
+  u.in.wheel = {wheel_profile(wl, o.wheel_file), wheel_profile(wr, o.wheel_file)};
+  u.in.rail = {rail_profile(u.rail_left, o.rail_file), rail_profile(u.rail_right, o.rail_file)};
+  u.in.r0 = {std::isnan(o.r0_left) ? o.r0 : o.r0_left, std::isnan(o.r0_right) ? o.r0 : o.r0_right};
+  if (o.inclination.empty()) o.inclination = pre_inclined(u.rail_left) || pre_inclined(u.rail_right) ? "none" : "1:40";
+  u.in.inclination = parse_inclination(o.inclination);
+  return u;
 }
 
 nlohmann::json side_json(const geometry::ContactTable& t, double geometry::SideEvents::*m) {
@@ -154,45 +187,44 @@ nlohmann::json side_json(const geometry::ContactTable& t, double geometry::SideE
 }
 
 int run(GeometryOptions o) {
-  if (!o.case_file.empty()) apply_case(o);
   const auto t_start = std::chrono::steady_clock::now();
-  geometry::SetupInput in;
-  const std::string wl = o.wheel_left.empty() ? o.wheel : o.wheel_left, wr = o.wheel_right.empty() ? o.wheel : o.wheel_right;
-  const std::string rl = o.rail_left.empty() ? o.rail : o.rail_left, rr = o.rail_right.empty() ? o.rail : o.rail_right;
-  in.wheel = {wheel_profile(wl, o.wheel_file), wheel_profile(wr, o.wheel_file)};
-  in.rail = {rail_profile(rl, o.rail_file), rail_profile(rr, o.rail_file)};
-  in.r0 = {std::isnan(o.r0_left) ? o.r0 : o.r0_left, std::isnan(o.r0_right) ? o.r0 : o.r0_right};
-  if (o.inclination.empty()) o.inclination = pre_inclined(rl) || pre_inclined(rr) ? "none" : "1:40";
-  in.inclination = parse_inclination(o.inclination);
-  if (rl == "en15302-a" || rr == "en15302-a") {
+  const bool from_case = !o.case_file.empty();
+  Setup setup = from_case ? case_setup(o) : command_line_setup(o);
+  geometry::SetupInput& in = setup.in;
+  if (setup.rail_left == "en15302-a" || setup.rail_right == "en15302-a") {
     // EN 15302 rail A is given in track position: its origin under the taping line (750 mm) unless overridden.
     if (std::isnan(o.rail_origin_y)) o.rail_origin_y = 0.75;
   }
   if (!std::isnan(o.rail_origin_y)) {
+    in.placement = geometry::RailPlacement{};  // a case file's gauge and gauge_depth do not apply
     in.placement.mode = geometry::RailPlacement::Mode::origin;
     in.placement.origin_y = require_positive(o.rail_origin_y, "--rail-origin-y", "m");
-  } else {
+  } else if (!from_case) {
     in.placement.gauge = require_positive(o.gauge, "--gauge", "m");
     in.placement.gauge_depth = require_positive(o.gauge_depth, "--gauge-depth", "m");
   }
-  geometry::SearchOptions opt;
-  if (!std::isnan(o.y_range)) opt.y_min = -(opt.y_max = require_positive(o.y_range, "--y-range", "m"));
+  geometry::SearchOptions& opt = setup.opt;
+  if (!from_case) {
+    if (!std::isnan(o.y_range)) opt.y_min = -(opt.y_max = require_positive(o.y_range, "--y-range", "m"));
+    opt.step = o.step;
+    if (!std::isnan(o.flange_angle_threshold)) opt.flange_angle_threshold = o.flange_angle_threshold;
+    if (!std::isnan(o.two_point_tolerance)) opt.two_point_tolerance = o.two_point_tolerance;
+    setup.clearance = o.clearance;
+    setup.spacing = o.spacing;
+  }
   if (!std::isnan(o.y_min)) opt.y_min = o.y_min;
   if (!std::isnan(o.y_max)) opt.y_max = o.y_max;
-  opt.step = o.step;
-  if (!std::isnan(o.flange_angle_threshold)) opt.flange_angle_threshold = o.flange_angle_threshold;
-  if (!std::isnan(o.two_point_tolerance)) opt.two_point_tolerance = o.two_point_tolerance;
   opt.yaw_terms = !o.no_yaw;
   nlohmann::json j;
-  if (!std::isnan(o.clearance) && !std::isnan(o.spacing))
+  if (!std::isnan(setup.clearance) && !std::isnan(setup.spacing))
     throw InputError("give either --flange-clearance or --flange-back-spacing, not both");
-  if (!std::isnan(o.clearance)) {
-    in.flange_back_spacing = std::isnan(o.spacing) ? 1.36 : o.spacing;
-    const auto c = geometry::spacing_for_clearance(in, require_positive(o.clearance, "--flange-clearance", "m"), opt);
+  if (!std::isnan(setup.clearance)) {
+    in.flange_back_spacing = std::isnan(setup.spacing) ? 1.36 : setup.spacing;
+    const auto c = geometry::spacing_for_clearance(in, require_positive(setup.clearance, "--flange-clearance", "m"), opt);
     in.flange_back_spacing = c.flange_back_spacing;
-    j["flange_clearance_target"] = o.clearance;
+    j["flange_clearance_target"] = setup.clearance;
   } else {
-    in.flange_back_spacing = require_positive(std::isnan(o.spacing) ? 1.36 : o.spacing, "--flange-back-spacing", "m");
+    in.flange_back_spacing = require_positive(std::isnan(setup.spacing) ? 1.36 : setup.spacing, "--flange-back-spacing", "m");
   }
   const geometry::WheelsetTrack track(in);
   const auto t_table = std::chrono::steady_clock::now();
