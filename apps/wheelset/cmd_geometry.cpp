@@ -64,7 +64,7 @@ std::optional<profile::Profile> builtin_wheel(const std::string& v) {
   if (v.rfind("cone:", 0) == 0) return profile::cone_wheel(std::stod(v.substr(5)));
   if (v == "cone-1in20") return profile::cone_wheel(0.05);
   if (v == "cone-1in40") return profile::cone_wheel(0.025);
-  if (v.size() == 11 && v.rfind("en15302-", 0) == 0)
+  if (v.size() == 9 && v.rfind("en15302-", 0) == 0)  // en15302-a, -b, -h, -i
     return profile::read_profile(data_dir() + fmt::format("/wheel_EN15302_ref{}.txt", static_cast<char>(std::toupper(static_cast<unsigned char>(v[8])))));
   return std::nullopt;
 }

@@ -34,6 +34,17 @@ TEST(CliGeometry, WritesTheTableAndASummaryWithTheFlangeEvents) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(CliGeometry, TheEn15302ReferenceWheelsAreBuiltIn) {
+  // They were unreachable (the name test expected 11 characters, "en15302-b" has 9).
+  const auto dir = temp_dir("cli_geometry_en15302");
+  for (const char* w : {"en15302-a", "en15302-b", "en15302-h", "en15302-i"}) {
+    const auto r = run_cli(std::string("geometry --wheel ") + w + " --rail en15302-a --y-range 0.005 --step 5e-4 "
+                           "--no-yaw --json --out '" + dir.string() + "'");
+    EXPECT_EQ(r.code, 0) << w << ": " << r.err;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CliGeometry, FlangeClearanceSetsTheSpacing) {
   const auto dir = temp_dir("cli_geometry_clear");
   const auto r = run_cli("geometry --wheel cone-1in20 --rail knife-edge --rail-origin-y 0.75 --inclination none "
