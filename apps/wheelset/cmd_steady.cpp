@@ -23,18 +23,33 @@ struct SteadyOptions {
   bool y_given = false, lateral_force_given = false;
 };
 
-/// --two-point left|right -> the contact mode; checks the options that go with it.
-dynamics::ContactMode contact_mode(const SteadyOptions& o) {
+/// --two-point left|right -> the contact mode; checks the options that go with it. Rigid rails: the wheelset sits at
+/// the jump and the lateral force is given; flexible rails: y is given (it sets the flanging rail's deflection) and
+/// the lateral force is an output.
+dynamics::ContactMode contact_mode(const SteadyOptions& o, bool flexible) {
+  const bool force_given = o.lateral_force_given || !o.lateral_force_grid.empty();
   if (o.two_point.empty()) {
-    if (o.lateral_force_given || !o.lateral_force_grid.empty())
-      throw InputError("--lateral-force and --lateral-force-grid need --two-point left|right (with single-point "
-                       "contact the lateral force is an output)");
+    if (force_given)
+      throw InputError("--lateral-force and --lateral-force-grid need --two-point left|right on rigid rails (with "
+                       "single-point contact the lateral force is an output)");
     return dynamics::ContactMode::single;
   }
-  if (o.y_given || !o.y_grid.empty())
-    throw InputError("--y and --y-grid do not apply with --two-point: the wheelset sits at the wheel's contact jump");
-  if (!o.lateral_force_given && o.lateral_force_grid.empty())
-    throw InputError("--two-point needs the applied lateral force: --lateral-force N or --lateral-force-grid");
+  if (flexible) {
+    if (force_given)
+      throw InputError("--lateral-force and --lateral-force-grid do not apply with --two-point on flexible rails "
+                       "(rails.flexible = true): the rail equation splits tread and flange and the lateral force is "
+                       "an output; give --y or --y-grid (the flanging rail deflects by about y minus the jump)");
+    if (!o.y_given && o.y_grid.empty())
+      throw InputError("--two-point on flexible rails (rails.flexible = true) needs the lateral displacement --y or "
+                       "--y-grid: the flanging rail deflects by about y minus the wheel's contact jump");
+  } else {
+    if (o.y_given || !o.y_grid.empty())
+      throw InputError("--y and --y-grid do not apply with --two-point on rigid rails: the wheelset sits at the "
+                       "wheel's contact jump");
+    if (!force_given)
+      throw InputError("--two-point on rigid rails needs the applied lateral force: --lateral-force N or "
+                       "--lateral-force-grid");
+  }
   if (o.two_point == "left") return dynamics::ContactMode::two_point_left;
   if (o.two_point == "right") return dynamics::ContactMode::two_point_right;
   throw InputError(fmt::format("--two-point must be left or right, not '{}'", o.two_point));
@@ -42,14 +57,14 @@ dynamics::ContactMode contact_mode(const SteadyOptions& o) {
 
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-nlohmann::json to_json(const analysis::SteadyState& s) {
+nlohmann::json to_json(const analysis::SteadyState& s, bool flexible) {
   nlohmann::json contacts = nlohmann::json::array();
   for (int c = 0; c < s.e.contacts; ++c) {
     const dynamics::ContactState& k = s.e.contact[c];
     contacts.push_back({{"wheel", k.wheel == 0 ? "left" : "right"}, {"flange", k.geometry.flange}, {"N", k.N},
                         {"xi", k.xi}, {"eta", k.eta}, {"spin", k.spin}, {"Fx", k.Fx}, {"Fy", k.Fy}, {"Mz", k.Mz}});
   }
-  return {{"converged", s.converged}, {"message", s.message}, {"beta", s.beta}, {"beta_fraction", s.beta_fraction},
+  nlohmann::json j = {{"converged", s.converged}, {"message", s.message}, {"beta", s.beta}, {"beta_fraction", s.beta_fraction},
           {"required_lateral_force", s.required_lateral_force}, {"required_yaw_moment", s.required_yaw_moment},
           {"LV", {{"left", s.e.LV[0]}, {"right", s.e.LV[1]}}}, {"lateral_force_norm", s.lateral_force_norm},
           {"yaw_moment_norm", s.yaw_moment_norm}, {"contacts", contacts}, {"y", s.y},
@@ -58,15 +73,22 @@ nlohmann::json to_json(const analysis::SteadyState& s) {
                                   ? nlohmann::json(nullptr)
                                   : nlohmann::json{finite_or_null(s.two_point_range[0]),
                                                    finite_or_null(s.two_point_range[1])}}};
+  if (flexible) {
+    j["rail_deflection"] = {{"left", s.rail_deflection[0]}, {"right", s.rail_deflection[1]}};
+    if (s.two_point != analysis::TwoPointStatus::none)
+      j["two_point_y_range"] = {finite_or_null(s.two_point_y_range[0]), finite_or_null(s.two_point_y_range[1])};
+  }
+  return j;
 }
 
 void run(const SteadyOptions& o) {
-  const dynamics::ContactMode mode = contact_mode(o);
   io::Case c = io::read_case(o.case_file, o.set);
+  const bool flexible = c.model.rails.flexible;
+  const dynamics::ContactMode mode = contact_mode(o, flexible);
   if (o.y_grid.empty() && o.yaw_grid.empty() && o.radii.empty() && o.lateral_force_grid.empty()) {
     const dynamics::WheelsetModel m(c.model, c.geometry, c.track);
     const analysis::SteadyState s = analysis::steady_state(m, {o.y, o.yaw, o.station, mode, o.lateral_force});
-    nlohmann::json j = to_json(s);
+    nlohmann::json j = to_json(s, flexible);
     j["yaw"] = o.yaw;
     if (o.json) fmt::print("{}\n", j.dump());
     else fmt::print("{}\n", j.dump(2));
@@ -77,8 +99,9 @@ void run(const SteadyOptions& o) {
   const std::vector<double> ys = o.y_grid.empty() ? std::vector<double>{o.y} : parse_values(o.y_grid, "--y-grid");
   const std::vector<double> yaws = o.yaw_grid.empty() ? std::vector<double>{o.yaw} : parse_values(o.yaw_grid, "--yaw-grid");
   const std::vector<double> radii = o.radii.empty() ? std::vector<double>{0.0} : parse_values(o.radii, "--radii");
-  // Two-point contact: the grid runs over the applied lateral force in place of y (y is the contact jump).
-  const bool two = mode != dynamics::ContactMode::single;
+  // Two-point contact on rigid rails: the grid runs over the applied lateral force in place of y (y is the contact
+  // jump); on flexible rails over y as in single-point contact.
+  const bool two = mode != dynamics::ContactMode::single && !flexible;
   const std::vector<double> forces = o.lateral_force_grid.empty()
                                          ? std::vector<double>{o.lateral_force}
                                          : parse_values(o.lateral_force_grid, "--lateral-force-grid");
@@ -94,7 +117,7 @@ void run(const SteadyOptions& o) {
     const dynamics::WheelsetModel m(c.model, c.geometry, t);
     for (std::size_t i = 0; i < outer; ++i)
       for (double yaw : yaws) {
-        const double y = two ? 0.0 : ys[i], Q = two ? forces[i] : 0.0;
+        const double y = two ? 0.0 : ys[i], Q = two ? forces[i] : 0.0;  // (rigid two-point: y is the jump)
         const analysis::SteadyState s = analysis::steady_state(m, {y, yaw, R > 0 ? 10.0 : o.station, mode, Q});
         failed += s.converged ? 0 : 1;
         csv += fmt::format("{},{:.9g},{:.9g},{},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n",
@@ -108,7 +131,7 @@ void run(const SteadyOptions& o) {
   io::write_file_atomic(o.out, csv);
   const std::size_t n = radii.size() * outer * yaws.size();
   if (o.json) fmt::print("{}\n", nlohmann::json{{"file", o.out}, {"points", n}, {"not_converged", failed}}.dump());
-  else if (two)
+  else if (mode != dynamics::ContactMode::single)
     fmt::print("wrote {} two-point steady states to {} ({} did not converge or had a normal force < 0)\n", n, o.out,
                failed);
   else fmt::print("wrote {} steady states to {} ({} did not converge)\n", n, o.out, failed);
@@ -128,12 +151,13 @@ void register_steady(CLI::App& app) {
   c->add_option("--radii", o->radii, "curve radii a,b,c [m] (0 = tangent) for the grid");
   c->add_option("--cant", o->cant, "superelevation angle with --radii [rad] (default 0)");
   c->add_option("--two-point", o->two_point,
-                 "two-point contact (tread + flange) on the left or right wheel, rigid rails: y is that wheel's "
-                 "contact jump and the lateral force is given");
+                 "two-point contact (tread + flange) on the left or right wheel; rigid rails: y is that wheel's "
+                 "contact jump and the lateral force is given; flexible rails: y is given and the lateral force "
+                 "is an output");
   CLI::Option* q_opt =
-      c->add_option("--lateral-force", o->lateral_force, "applied lateral force Q_in along +y at the cg with --two-point [N]");
+      c->add_option("--lateral-force", o->lateral_force, "applied lateral force Q_in along +y at the cg with --two-point on rigid rails [N]");
   c->add_option("--lateral-force-grid", o->lateral_force_grid,
-                "grid of Q_in with --two-point: FROM:TO:N or a,b,c [N] (replaces --y-grid)");
+                "grid of Q_in with --two-point on rigid rails: FROM:TO:N or a,b,c [N] (replaces --y-grid)");
   c->add_option("--out", o->out, "CSV file for the grid");
   c->add_option("--set", o->set, "override a case-file key (repeatable)");
   c->add_flag("--json", o->json, "print one JSON object");

@@ -283,18 +283,222 @@ TEST(SteadyStateTwoPoint, ALateralForceOutsideTheTwoPointRangeIsReportedNotSolve
   EXPECT_NEAR(steady_state(m, two_point(0, 0.0, lo)).e.contact[0].N, 0.0, 1e-6 * W);
 }
 
-TEST(SteadyStateTwoPoint, FlexibleRailsAreRejectedForNow) {
+// Two-point contact on flexible rails (spec §6 table, last row): y is given, u_k = y - y_rk is locked where wheel
+// k's contact is at the jump, the rail equation splits tread and flange and Q is an output. The paper's wheelset
+// at 30 m/s on rails of 200 kg, 2e7 N/m, 2e5 N s/m per rail.
+ModelConfig flexible_config(double stiffness = 2e7) {
   ModelConfig c = haque().model;
+  c.speed = 30;
   c.rails.flexible = true;
-  c.rails.mass = 100;
-  c.rails.stiffness = 1e8;
-  const WheelsetModel m(c, haque().geometry);
-  try {
-    steady_state(m, two_point(0, 0.0, 20000));
-    ADD_FAILURE() << "no InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("flexible"), std::string::npos) << e.what();
+  c.rails.mass = 200;
+  c.rails.stiffness = stiffness;
+  c.rails.damping = 2e5;
+  return c;
+}
+
+WheelsetModel flexible_model(double stiffness = 2e7, const track::Track& t = {}) {
+  return WheelsetModel(flexible_config(stiffness), haque().geometry, t);
+}
+
+SteadyInput flexible_two_point(int wheel, double psi, double y, double station = 0) {
+  SteadyInput in = two_point(wheel, psi, 0.0, station);
+  in.y = y;
+  return in;
+}
+
+// A rail deflection of 2 mm (40 kN on the flanging rail) is inside the two-point range at these yaws (at -5 mrad
+// the flange force vanishes at 1.1 mm, at 0 and 5 mrad the tread force at 4.1 mm).
+constexpr double kDeflection = 2e-3;
+
+double r_nominal(const WheelsetModel& m) { return m.geometry().nominal_radius(); }
+
+std::vector<double> flexible_state(const SteadyState& s, double psi) {
+  return {s.y, 0.0, psi, 0.0, s.beta, s.rail_deflection[0], 0.0, s.rail_deflection[1], 0.0};
+}
+
+TEST(SteadyStateTwoPointFlexible, TheLockPutsTheFlangingWheelsContactAtTheJump) {
+  const WheelsetModel m = flexible_model();
+  for (int wheel : {0, 1})
+    for (double psi : {0.0, 0.005, -0.005}) {
+      SCOPED_TRACE(::testing::Message() << "wheel " << wheel << ", yaw " << psi);
+      const double side = wheel == 0 ? 1.0 : -1.0;
+      const SteadyState s = steady_state(m, flexible_two_point(wheel, psi, jump(m, wheel) + side * kDeflection));
+      ASSERT_TRUE(s.converged) << s.message;
+      EXPECT_EQ(s.two_point, TwoPointStatus::compressive);
+      ASSERT_EQ(s.e.contacts, 3);
+      EXPECT_TRUE(s.e.contact[wheel].geometry.flange);
+      EXPECT_FALSE(s.e.contact[2].geometry.flange);
+      // The flexible-rail construction (docs/model.md §5.1) puts wheel k's contact at the jump: with y_k = y_f and
+      // the other wheel at its sample, y_i + r0 Phi(y_i) = u_i + r0 phi holds for both wheels, u_i = y - y_ri.
+      // (WheelsetModel::contact_position, the free iteration of the same construction, does not converge here: see
+      // docs/model.md §6.)
+      const double u[2] = {s.y - s.rail_deflection[0], s.y - s.rail_deflection[1]};
+      dynamics::RelativeConstraint g;
+      m.geometry().at_relative(u[0], u[1], psi, g, wheel, jump(m, wheel));
+      EXPECT_EQ(g.sample_y[wheel], jump(m, wheel));
+      for (int i = 0; i < 2; ++i) {
+        dynamics::ConstraintGeometry rigid;
+        m.geometry().at(g.sample_y[i], psi, rigid);
+        EXPECT_NEAR(g.sample_y[i] + r_nominal(m) * rigid.phi, u[i] + r_nominal(m) * g.phi, 1e-12) << "wheel " << i;
+      }
+      // u_k = y - y_rk is the jump up to the construction's rolling shift (r0 phi' ~ 1.4 % of u_L - u_R).
+      EXPECT_NEAR(s.rail_deflection[wheel], side * kDeflection, 0.03 * kDeflection);
+      EXPECT_NEAR(s.y, jump(m, wheel) + side * kDeflection, 0.0);
+    }
+}
+
+TEST(SteadyStateTwoPointFlexible, ASteadyStateStaysPutUnderTheTwoPointDynamics) {
+  // The model's own two-point dynamics with the solved Q and M applied, the solved spin and rail deflections: all
+  // accelerations vanish, and an explicit RK4 integration of all nine states stays there.
+  for (double psi : {0.0, 0.005, -0.005}) {
+    SCOPED_TRACE(::testing::Message() << "yaw " << psi);
+    const WheelsetModel base = flexible_model();
+    const SteadyState s = steady_state(base, flexible_two_point(0, psi, jump(base, 0) + kDeflection));
+    ASSERT_TRUE(s.converged) << s.message;
+    ModelConfig c = flexible_config();
+    c.loads.lateral_force = s.required_lateral_force;
+    c.loads.yaw_moment = s.required_yaw_moment;
+    c.contact.normal_tolerance = 1e-12;
+    const WheelsetModel held(c, haque().geometry);
+    const dynamics::ContactMode mode = dynamics::ContactMode::two_point_left;
+    std::vector<double> x = flexible_state(s, psi), dx(9);
+    const std::vector<double> x0 = x;
+    double N[3] = {s.e.contact[0].N, s.e.contact[1].N, s.e.contact[2].N};
+    dynamics::Evaluation e;
+    ASSERT_TRUE(held.evaluate(0, x.data(), dx.data(), e, N, mode));
+    EXPECT_LT(std::abs(e.ydd), 1e-8);
+    EXPECT_LT(std::abs(e.psidd), 1e-8);
+    EXPECT_LT(std::abs(e.betad), 1e-8);
+    EXPECT_LT(std::abs(e.rail_acc[0]), 1e-8);
+    EXPECT_LT(std::abs(e.rail_acc[1]), 1e-8);
+    EXPECT_NEAR(e.rail_acc[0], e.ydd, 1e-12);  // the lock
+    const double h = 2e-4;
+    std::vector<double> k1(9), k2(9), k3(9), k4(9), xt(9);
+    auto f = [&](const std::vector<double>& xs, std::vector<double>& d) {
+      ASSERT_TRUE(held.evaluate(0, xs.data(), d.data(), e, N, mode));
+      for (int q = 0; q < 3; ++q) EXPECT_GT(e.contact[q].N, 0.0);
+    };
+    double dev_y = 0, dev_psi = 0, dev_beta = 0, dev_rail = 0;
+    for (int step = 0; step < 1000; ++step) {  // 0.2 s
+      f(x, k1);
+      for (int q = 0; q < 9; ++q) xt[q] = x[q] + 0.5 * h * k1[q];
+      f(xt, k2);
+      for (int q = 0; q < 9; ++q) xt[q] = x[q] + 0.5 * h * k2[q];
+      f(xt, k3);
+      for (int q = 0; q < 9; ++q) xt[q] = x[q] + h * k3[q];
+      f(xt, k4);
+      for (int q = 0; q < 9; ++q) x[q] += h / 6 * (k1[q] + 2 * k2[q] + 2 * k3[q] + k4[q]);
+      dev_y = std::max(dev_y, std::abs(x[dynamics::kY] - x0[dynamics::kY]));
+      dev_psi = std::max(dev_psi, std::abs(x[dynamics::kPsi] - psi));
+      dev_beta = std::max(dev_beta, std::abs(x[dynamics::kBeta] - s.beta));
+      dev_rail = std::max({dev_rail, std::abs(x[dynamics::kRailL] - x0[dynamics::kRailL]),
+                           std::abs(x[dynamics::kRailR] - x0[dynamics::kRailR])});
+    }
+    EXPECT_LT(dev_y, 1e-10);
+    EXPECT_LT(dev_rail, 1e-10);
+    EXPECT_LT(dev_psi, 1e-9);
+    EXPECT_LT(dev_beta, 1e-7);
   }
+}
+
+TEST(SteadyStateTwoPointFlexible, EachRailsDeflectionBalancesItsWheelsLateralForceAndTheForcesBalance) {
+  // k_r y_ri = -sum F_y of the contacts on rail i (tread + flange on the flanging rail), and the contact forces
+  // balance the required Q, the centripetal force and the axle load; on tangent track and a 500 m curve.
+  for (double R : {0.0, 500.0}) {
+    const track::Track t = R > 0 ? track::Track({{track::Segment::Kind::curve, 1e5, R, 0.0}}) : track::Track{};
+    const WheelsetModel m = flexible_model(2e7, t);
+    const double W = m.axle_load(), kr = 2e7, mass = haque().model.inertia.mass;
+    const double centripetal = R > 0 ? mass * 30.0 * 30.0 / R : 0.0;
+    for (int wheel : {0, 1})
+      for (double psi : {0.0, 0.005, -0.005}) {
+        SCOPED_TRACE(::testing::Message() << "R " << R << ", wheel " << wheel << ", yaw " << psi);
+        const double side = wheel == 0 ? 1.0 : -1.0;
+        const SteadyState s =
+            steady_state(m, flexible_two_point(wheel, psi, jump(m, wheel) + side * kDeflection, R > 0 ? 10.0 : 0.0));
+        ASSERT_TRUE(s.converged) << s.message;
+        double rail_Fy[2] = {0, 0}, Fy = 0, Fz = 0;
+        for (int c = 0; c < s.e.contacts; ++c) {
+          rail_Fy[s.e.contact[c].wheel] += s.e.contact[c].force.y();
+          Fy += s.e.contact[c].force.y();
+          Fz += s.e.contact[c].force.z();
+        }
+        for (int i = 0; i < 2; ++i) EXPECT_NEAR(kr * s.rail_deflection[i], -rail_Fy[i], 1e-9 * W) << "rail " << i;
+        EXPECT_NEAR(Fy + s.required_lateral_force + centripetal, 0.0, 1e-9 * W);
+        EXPECT_NEAR(Fz, W, 1e-9 * W);
+        EXPECT_NEAR(s.e.lateral_total, Fy, 1e-9 * W);
+        // The flanging rail is pushed outward and carries most of the lateral force.
+        EXPECT_GT(side * s.rail_deflection[wheel], 0.0);
+        EXPECT_GT(std::abs(s.rail_deflection[wheel]), std::abs(s.rail_deflection[1 - wheel]));
+      }
+  }
+}
+
+TEST(SteadyStateTwoPointFlexible, VeryStiffRailsGiveTheRigidTwoPointSolutionAtTheSameLateralForce) {
+  // k_r = 1e10 N/m, flanging rail deflected by 3 um (30 kN): the flexible solution's required Q, applied as Q_in on
+  // rigid rails, gives the same normal-force split within 1e-4 W. At zero yaw every difference shrinks as 1/k_r
+  // (checked at 1e12 N/m). With yaw a finite difference remains (N 4-5 N, beta up to 3.6e-4 rad/s or 0.3 %, M 0.3 % at 5 mrad): the
+  // other wheel's contact is sampled just beyond the flanging wheel's jump (on rigid rails just before it), and the
+  // contact table's yaw correction (psi^2 terms per branch) and contacts change discontinuously there.
+  const WheelsetModel rigid = haque_model();
+  const double W = rigid.axle_load();
+  for (int wheel : {0, 1})
+    for (double psi : {0.0, 0.005, -0.005}) {
+      SCOPED_TRACE(::testing::Message() << "wheel " << wheel << ", yaw " << psi);
+      const double side = wheel == 0 ? 1.0 : -1.0;
+      double dN[2] = {0, 0}, dbeta[2] = {0, 0}, dM[2] = {0, 0};
+      for (int stiffer = 0; stiffer < 2; ++stiffer) {
+        const double kr = stiffer ? 1e12 : 1e10;
+        const WheelsetModel stiff = flexible_model(kr);
+        const SteadyState f =
+            steady_state(stiff, flexible_two_point(wheel, psi, jump(stiff, wheel) + side * 3e4 / kr));
+        ASSERT_TRUE(f.converged) << f.message;
+        EXPECT_NEAR(std::abs(f.rail_deflection[wheel]), 3e4 / kr, 0.1 * 3e4 / kr);
+        const SteadyState r = steady_state(rigid, two_point(wheel, psi, f.required_lateral_force));
+        ASSERT_TRUE(r.converged) << r.message;
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_NEAR(f.e.contact[c].N, r.e.contact[c].N, 1e-4 * W) << "contact " << c;
+          dN[stiffer] = std::max(dN[stiffer], std::abs(f.e.contact[c].N - r.e.contact[c].N));
+        }
+        dbeta[stiffer] = std::abs(f.beta - r.beta);
+        dM[stiffer] = std::abs(f.required_yaw_moment - r.required_yaw_moment);
+        EXPECT_LT(dbeta[stiffer], 5e-4);  // rad/s: r0 beta / V within 7e-6
+        EXPECT_LT(dM[stiffer], 4e-3 * std::abs(r.required_yaw_moment));
+      }
+      if (psi == 0.0) {
+        EXPECT_LT(dN[1], 0.02 * dN[0] + 1e-9 * W);
+        EXPECT_LT(dbeta[1], 0.02 * dbeta[0] + 1e-9);
+        EXPECT_LT(dM[1], 0.02 * dM[0] + 1e-6);
+      }
+    }
+}
+
+TEST(SteadyStateTwoPointFlexible, AYOutsideTheTwoPointRangeIsReportedNotSolved) {
+  const WheelsetModel m = flexible_model();
+  const double W = m.axle_load(), yf = jump(m, 0);
+  const SteadyState inside = steady_state(m, flexible_two_point(0, 0.0, yf + kDeflection));
+  ASSERT_TRUE(inside.converged) << inside.message;
+  const double lo = inside.two_point_y_range[0], hi = inside.two_point_y_range[1];
+  ASSERT_TRUE(std::isfinite(lo) && std::isfinite(hi)) << inside.message;
+  EXPECT_LT(lo, yf + kDeflection);
+  EXPECT_GT(hi, yf + kDeflection);
+  ASSERT_TRUE(std::isfinite(inside.two_point_range[0]) && std::isfinite(inside.two_point_range[1]));
+  EXPECT_LT(inside.two_point_range[0], inside.required_lateral_force);
+  EXPECT_GT(inside.two_point_range[1], inside.required_lateral_force);
+  // At the ends the flange (lo) and the tread (hi) force vanish.
+  EXPECT_NEAR(steady_state(m, flexible_two_point(0, 0.0, lo)).e.contact[0].N, 0.0, 1e-6 * W);
+  EXPECT_NEAR(steady_state(m, flexible_two_point(0, 0.0, hi)).e.contact[2].N, 0.0, 1e-6 * W);
+  // Less deflection than at lo: the flange would have to pull.
+  const SteadyState below = steady_state(m, flexible_two_point(0, 0.0, lo - 5e-4));
+  EXPECT_FALSE(below.converged);
+  EXPECT_EQ(below.two_point, TwoPointStatus::flange_lifts);
+  EXPECT_LT(below.e.contact[0].N, 0.0);
+  EXPECT_NE(below.message.find("leaves the flange"), std::string::npos) << below.message;
+  // More than at hi: the tread would have to pull, the wheel climbs.
+  const SteadyState above = steady_state(m, flexible_two_point(0, 0.0, hi + 5e-4));
+  EXPECT_FALSE(above.converged);
+  EXPECT_EQ(above.two_point, TwoPointStatus::tread_lifts);
+  EXPECT_LT(above.e.contact[2].N, 0.0);
+  EXPECT_NE(above.message.find("climbs"), std::string::npos) << above.message;
 }
 
 }  // namespace

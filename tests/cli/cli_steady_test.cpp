@@ -1,4 +1,5 @@
-// The steady command with two-point contact (tread + flange on one wheel, rigid rails): JSON, grid CSV, errors.
+// The steady command with two-point contact (tread + flange on one wheel, rigid and flexible rails): JSON, grid CSV,
+// errors.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -66,6 +67,60 @@ TEST(CliSteadyTwoPoint, OutsideTheRangeTheJsonSaysWhichContactLetsGo) {
   EXPECT_NE(j["message"].get<std::string>().find("climbs"), std::string::npos);
 }
 
+const std::string kFlexible = " --set rails.flexible=true --set rails.mass=200 --set rails.stiffness=2e7 "
+                              "--set rails.damping=2e5";
+
+TEST(CliSteadyTwoPointFlexible, TakesYAndPrintsTheRequiredLateralForceAndRailDeflections) {
+  // y = the left jump (8 mm) + 1 mm: the left rail deflects by about 1 mm and carries about k_r * 1 mm = 20 kN.
+  const auto r = run_cli("steady " + kCase + kFlexible + " --two-point left --y 0.009 --yaw 0.005 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["converged"].get<bool>()) << j["message"];
+  EXPECT_EQ(j["two_point"], "compressive");
+  EXPECT_EQ(j["y"].get<double>(), 0.009);
+  ASSERT_EQ(j["contacts"].size(), 3u);
+  EXPECT_TRUE(j["contacts"][0]["flange"].get<bool>());
+  EXPECT_FALSE(j["contacts"][2]["flange"].get<bool>());
+  for (int c = 0; c < 3; ++c) EXPECT_GT(j["contacts"][c]["N"].get<double>(), 0.0);
+  EXPECT_NEAR(j["rail_deflection"]["left"].get<double>(), 1e-3, 3e-5);
+  EXPECT_GT(j["required_lateral_force"].get<double>(), 0.0);
+  ASSERT_EQ(j["two_point_y_range"].size(), 2u);
+  EXPECT_LT(j["two_point_y_range"][0].get<double>(), 0.009);
+  EXPECT_GT(j["two_point_y_range"][1].get<double>(), 0.009);
+}
+
+TEST(CliSteadyTwoPointFlexible, AYGridWritesTheSteadyCsv) {
+  const auto dir = test::temp_dir("steady_two_point_flexible");
+  const auto file = dir / "tp.csv";
+  const auto r = run_cli("steady " + kCase + kFlexible + " --two-point right --y-grid -0.0095:-0.0085:3 --out '" +
+                         file.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);  // comment
+  std::getline(in, line);  // header
+  int rows = 0;
+  double last_Q = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) v.push_back(std::stod(f));
+    ASSERT_EQ(v.size(), 17u) << line;
+    EXPECT_NEAR(v[1], -0.0095 + 0.0005 * rows, 1e-12);  // y as given
+    EXPECT_EQ(v[3], 1.0) << line;
+    EXPECT_LT(v[6], 0.0);                                 // the required Q pushes towards the right flange
+    if (rows > 0) {
+      EXPECT_GT(v[6], last_Q) << line;  // less rail deflection, less force
+    }
+    last_Q = v[6];
+    EXPECT_GT(v[10], 0.0);  // N_second: the right tread
+    EXPECT_EQ(v[16], 1.0);  // flange_right
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3);
+  std::filesystem::remove_all(dir);
+}
+
 struct BadSteady {
   std::string args, must_mention;
 };
@@ -86,7 +141,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadSteady{"--two-point left --lateral-force 1000 --y 0.002", "--y"},
                       BadSteady{"--two-point left --lateral-force-grid 0:1000:3", "--out"},
                       BadSteady{"--two-point left --lateral-force 1000 --set rails.flexible=true "
-                                "--set rails.mass=100 --set rails.stiffness=1e8", "flexible"}));
+                                "--set rails.mass=100 --set rails.stiffness=1e8", "output"},
+                      BadSteady{"--two-point left --set rails.flexible=true --set rails.mass=100 "
+                                "--set rails.stiffness=1e8", "--y"}));
 
 }  // namespace
 }  // namespace wheelset
