@@ -198,6 +198,37 @@ TEST(WheelsetModel, FlexibleRailsFromTheRigidConstraintNearlyConserveEnergy) {
   EXPECT_LT(flexible_energy_drift(std::make_shared<RigidOnly>(cone())), 1e-2);
 }
 
+// The cone with declared contact jumps at +-1 mm where the geometry has none: the crossings are events with a
+// plastic impact onto "the other side", which here is the same constraint, so nothing may change.
+class ConeWithFalseJumps final : public GeometrySource {
+ public:
+  void at(double y, double psi, ConstraintGeometry& out) const override { cone_.at(y, psi, out); }
+  GeometryLimits limits() const override {
+    GeometryLimits l;
+    l.other_jumps[0] = {0.001};
+    l.other_jumps[1] = {-0.001};
+    return l;
+  }
+  double nominal_radius() const override { return r0; }
+
+ private:
+  test::ConeOnKnifeEdges cone_{lambda, r0, a0};
+};
+
+TEST(WheelsetModel, CrossingAContactJumpOfASmoothConstraintChangesNothing) {
+  const WheelsetModel plain(table1(20), cone()), jumps(table1(20), std::make_shared<ConeWithFalseJumps>());
+  solve::SimulationResult ra, rb;
+  const auto a = run(plain, {0.004, 0, 0.001, 0, 0}, 1.0, 0.01, 1e-8, &ra);
+  const auto b = run(jumps, {0.004, 0, 0.001, 0, 0}, 1.0, 0.01, 1e-8, &rb);
+  EXPECT_EQ(ra.tread_jumps, 0);
+  EXPECT_GE(rb.tread_jumps, 4);  // y swings through +-1 mm at least twice
+  EXPECT_LT(rb.impact_energy, 1e-9);
+  ASSERT_EQ(a.size(), b.size());
+  double d = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) d = std::max(d, std::abs(a[k].x[kY] - b[k].x[kY]));
+  EXPECT_LT(d, 1e-6);  // the integrator's restarts at the crossings change the error, not the motion
+}
+
 TEST(WheelsetModel, StiffFlexibleRailsApproachRigidRails) {
   ModelConfig c = table1(20);
   const WheelsetModel rigid(c, cone());

@@ -38,5 +38,31 @@ TEST(TwoPointContact, PressedAgainstTheFlangeTheWheelsetRestsOnTreadAndFlange) {
   EXPECT_TRUE(entered);
 }
 
+TEST(ContactJumps, S1002OnUic60CrossesItsTreadJumpsWithPlasticImpacts) {
+  // S1002 on UIC60 1:40 has contact jumps within the tread (about +-0.2 and +-4.9 mm): each crossing is an event
+  // with a plastic impact (docs/model.md §5.6). A hunting run at 20 m/s crosses them many times, loses a little
+  // energy at each and reaches its end.
+  const io::Case c = io::read_case(
+      WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml",
+      {"geometry.wheel=s1002", "geometry.rail=../../data/profiles/rail_UIC60_MBench_v3_canted_1in40.txt",
+       "geometry.inclination=0.0", "geometry.gauge=1.435", "geometry.gauge_depth=0.014", "geometry.r0=0.46",
+       "simulation.speed=20"});
+  const WheelsetModel m(c.model, c.geometry, c.track);
+  const GeometryLimits lim = m.geometry().limits();
+  ASSERT_FALSE(lim.other_jumps[0].empty());
+  ASSERT_FALSE(lim.other_jumps[1].empty());
+  solve::SimulationOptions o = c.simulation;
+  o.end_time = 2.0;
+  double max_T = 0;
+  const auto r = solve::simulate(m, c.initial, o, [&](const solve::Sample& s) {
+    max_T = std::max(max_T, 0.5 * c.model.inertia.mass * s.x[kYd] * s.x[kYd]);
+  });
+  ASSERT_EQ(r.termination, solve::Termination::end_time) << r.message;
+  EXPECT_GE(r.tread_jumps, 4);
+  EXPECT_GT(r.impact_energy, 0.0);
+  // Each crossing removes only the normal velocity jump of a small corner: far less than the lateral motion's energy.
+  EXPECT_LT(r.impact_energy / static_cast<double>(r.tread_jumps), 0.1 * max_T);
+}
+
 }  // namespace
 }  // namespace wheelset::dynamics

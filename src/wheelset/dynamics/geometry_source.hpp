@@ -4,6 +4,8 @@
 // Implemented by the geometry layer's contact tables (geometry_adapter.hpp) and, in the tests, by exact
 // reference problems. Frames and signs: docs/conventions.md.
 
+#include <vector>
+
 namespace wheelset::dynamics {
 
 /// The contact of one wheel with its rail.
@@ -54,6 +56,9 @@ struct GeometryLimits {
   double climb_right = -1e9;         ///< y [m] below which the right wheel is on its flange crown
   double max_flange_angle_left = 0;  ///< maximum contact angle of the left flange [rad] (for the Nadal limit)
   double max_flange_angle_right = 0; ///< same for the right flange [rad]
+  /// The other contact jumps (within the tread, or flange to flange) of each wheel, y [m]: crossed with a plastic
+  /// impact onto the new contact, one contact per wheel.
+  std::vector<double> other_jumps[2];
 };
 
 class GeometrySource {

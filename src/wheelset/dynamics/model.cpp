@@ -117,7 +117,11 @@ void WheelsetModel::constraint(const double u[2], double psi, RelativeConstraint
 
 void WheelsetModel::locked_constraint(int k, const double u[2], double psi, RelativeConstraint& tread,
                                       RelativeConstraint& flange) const {
-  const double yf = k == 0 ? limits_.flange_onset_left : limits_.flange_onset_right;
+  constraint_at_jump(k, k == 0 ? limits_.flange_onset_left : limits_.flange_onset_right, u, psi, tread, flange);
+}
+
+void WheelsetModel::constraint_at_jump(int k, double yf, const double u[2], double psi, RelativeConstraint& tread,
+                                       RelativeConstraint& flange) const {
   const double s = k == 0 ? 1.0 : -1.0, eps = 1e-9;
   for (const double side : {-1.0, 1.0}) {
     RelativeConstraint& g = side < 0 ? tread : flange;
@@ -140,14 +144,17 @@ double WheelsetModel::contact_position(int k, const double* x) const {
 }
 
 WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x) const {
-  const bool two_point_allowed = config_.contact.two_point;
+  return jump_impact(k, x, k == 0 ? limits_.flange_onset_left : limits_.flange_onset_right, config_.contact.two_point);
+}
+
+WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x, double y_jump, bool two_point_allowed) const {
   const bool flex = config_.rails.flexible;
   const double psi = x[kPsi], s = k == 0 ? 1.0 : -1.0;
   const double yr[2] = {flex ? x[kRailL] : 0.0, flex ? x[kRailR] : 0.0};
   const double yrd[2] = {flex ? x[kRailLd] : 0.0, flex ? x[kRailRd] : 0.0};
   const double u[2] = {x[kY] - yr[0], x[kY] - yr[1]};
-  RelativeConstraint tread, flange;
-  locked_constraint(k, u, psi, tread, flange);
+  RelativeConstraint tread, flange;  // the near (|y| below the jump) and far sides
+  constraint_at_jump(k, y_jump, u, psi, tread, flange);
   // Where the wheelset comes from: the flange side if it is moving towards the centre relative to rail k.
   const bool from_flange = s * (x[kYd] - yrd[k]) < 0;
   const RelativeConstraint& before = from_flange ? flange : tread;

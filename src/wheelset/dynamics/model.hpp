@@ -113,6 +113,9 @@ class WheelsetModel {
   /// flange are both compressive; if the tread impulse would pull, the wheel leaves the tread and rides up the
   /// flange; if the flange impulse would pull, it stays on the tread. Modifies the velocities in x.
   JumpImpact jump_impact(int k, double* x) const;
+  /// The same at another contact jump y_jump of wheel k, where the contact changes without two-point contact:
+  /// the result is `tread` (the side of smaller s y, s = +1 left, -1 right: away from wheel k's flange) or `flange`.
+  JumpImpact jump_impact(int k, double* x, double y_jump, bool two_point_allowed) const;
 
   /// Where wheel k's contact is on the rigid contact geometry (y of the rigid table; rigid rails: y): the
   /// position compared with the contact jumps and climb limits (events).
@@ -128,6 +131,8 @@ class WheelsetModel {
   /// Both sides of the contact jump of wheel k, u_k at the jump (rigid rails: y at the jump).
   void locked_constraint(int k, const double u[2], double psi, RelativeConstraint& tread,
                          RelativeConstraint& flange) const;
+  void constraint_at_jump(int k, double y_jump, const double u[2], double psi, RelativeConstraint& inner,
+                          RelativeConstraint& outer) const;
 
   ModelConfig config_;
   std::shared_ptr<const GeometrySource> geometry_;

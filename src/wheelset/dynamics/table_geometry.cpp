@@ -15,7 +15,7 @@ TableGeometry::TableGeometry(std::shared_ptr<const geometry::ContactTable> table
   const geometry::SideEvents& R = ev.side[1];
   // The jump events of the dynamics are the tread -> flange jumps (two-point contact positions). Where the contact
   // reaches the flange continuously (through the throat, e.g. S1002 on UIC60) there is no impact and no event.
-  // Jumps within the tread are crossed without an impact model (docs/model.md §9).
+  // The other jumps (within the tread) are crossed with a plastic impact onto the new contact (other_jumps).
   auto tread_to_flange_jump = [&](int side, double none) {
     const geometry::SideEvents& e = ev.side[static_cast<std::size_t>(side)];
     const double s = side == 0 ? 1.0 : -1.0;
@@ -29,6 +29,11 @@ TableGeometry::TableGeometry(std::shared_ptr<const geometry::ContactTable> table
   };
   limits_.flange_onset_left = tread_to_flange_jump(0, 1e9);
   limits_.flange_onset_right = tread_to_flange_jump(1, -1e9);
+  for (int side = 0; side < 2; ++side) {
+    const double onset = side == 0 ? limits_.flange_onset_left : limits_.flange_onset_right;
+    for (double yj : ev.side[static_cast<std::size_t>(side)].jump_y)
+      if (yj != onset) limits_.other_jumps[side].push_back(yj);
+  }
   limits_.climb_left = or_default(L.climb_limit_y, table_->y_max());
   limits_.climb_right = or_default(R.climb_limit_y, table_->y_min());
   limits_.max_flange_angle_left = or_default(L.max_contact_angle, 0.0);

@@ -56,6 +56,7 @@ nlohmann::json summary_json(const WheelsetModel& model, const solve::SimulationR
       {"max_abs_y", r.max_abs_y},
       {"impact_energy", r.impact_energy},
       {"hop_strikes", r.hop_strikes},
+      {"tread_jumps", r.tread_jumps},
       {"max_LV", {{"left", r.max_LV[0]}, {"right", r.max_LV[1]}}},
       {"min_N", {{"left", finite_or_null(r.min_N[0])}, {"right", finite_or_null(r.min_N[1])}}},
       {"counts",

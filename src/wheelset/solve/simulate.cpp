@@ -40,7 +40,8 @@ using dynamics::ContactMode;
 // Event functions. 0, 1: normal force of contact 0 / 1 (left / right wheel; falling through 0: wheel lift, or in
 // two-point contact on that wheel the flange leaving); 2, 3 (single contact): u crosses the left / right contact
 // jump (tread <-> flange); 4, 5: u crosses the climb limit left / right; 6 (two-point contact): the tread normal
-// force of the two-point wheel (falling: the tread lifts, flange-only contact).
+// force of the two-point wheel (falling: the tread lifts, flange-only contact); 7...: (single contact) a wheel's
+// contact crosses one of its other jumps (GeometryLimits::other_jumps, left then right).
 constexpr int kEvents = 7;
 
 class WheelsetOde final : public OdeSystem {
@@ -57,7 +58,9 @@ class WheelsetOde final : public OdeSystem {
     std::copy(dx_.begin(), dx_.begin() + size(), dxdt);
     return ok;
   }
-  int num_events() const override { return kEvents; }
+  int num_events() const override {
+    return kEvents + static_cast<int>(lim_.other_jumps[0].size() + lim_.other_jumps[1].size());
+  }
   void events(double t, const double* x, double* g) override {
     const bool ok = cached_eval(t, x);
     const double W = model_.axle_load();
@@ -72,6 +75,9 @@ class WheelsetOde final : public OdeSystem {
     g[4] = opt_.stop_on_climb ? uL - lim_.climb_left : -1.0;
     g[5] = opt_.stop_on_climb ? lim_.climb_right - uR : -1.0;
     g[6] = single ? 1.0 : (ok ? scratch_.contact[2].N : memory_.N[2]) / W;
+    int i = kEvents;
+    for (int w = 0; w < 2; ++w)
+      for (double yj : lim_.other_jumps[w]) g[i++] = single ? (w == 0 ? uL : uR) - yj : 1.0;
   }
   bool eval(double t, const double* x, double* dxdt, Evaluation& e) {
     ++evaluations;
@@ -155,16 +161,19 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     res.normal_iterations = ode.iterations;
     return res;
   };
-  // Places u exactly at (or just beside) the jump of wheel k: side +1 flange side, -1 tread side, 0 on it.
-  auto place = [&](int k, double side) {
+  // Places wheel k's contact exactly at (or just beside) its jump at yf: side +1 the flange side (larger s y),
+  // -1 the tread side, 0 on it.
+  auto place_at = [&](int k, double yf, double side) {
     const double s = k == 0 ? 1.0 : -1.0;
-    const double yf = k == 0 ? lim.flange_onset_left : lim.flange_onset_right;
     const double target = yf + side * s * 1e-9;
     for (int it = 0; it < 20; ++it) {
       const double miss = target - model.contact_position(k, x.data());
       x[dynamics::kY] += miss;
       if (std::abs(miss) < 1e-13) break;
     }
+  };
+  auto place = [&](int k, double side) {
+    place_at(k, k == 0 ? lim.flange_onset_left : lim.flange_onset_right, side);
   };
   // The contact of wheel k jumps (tread <-> flange): plastic impact, then two-point contact if it holds.
   Evaluation probe;
@@ -241,6 +250,20 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
           if (fired(2 + w) > 0) res.events.push_back({t, "flange_contact_begin", w == 0 ? "left" : "right"});
           jump(w, t);
         }
+        // Other jumps (within the tread): plastic impact onto the contact on the other side, no two-point contact.
+        int i_event = kEvents;
+        for (int w : {0, 1})
+          for (double yj : lim.other_jumps[w]) {
+            if (ode.mode != ContactMode::single) break;
+            const bool near_jump = std::abs(model.contact_position(w, x.data()) - yj) < 1e-6 && fired(w) != 0;
+            if (fired(i_event++) == 0 && !near_jump) continue;
+            jumped = true;
+            place_at(w, yj, 0.0);
+            const dynamics::WheelsetModel::JumpImpact imp = model.jump_impact(w, x.data(), yj, false);
+            res.impact_energy += imp.energy_lost;
+            ++res.tread_jumps;
+            place_at(w, yj, imp.result == dynamics::WheelsetModel::JumpImpact::Result::flange ? +1.0 : -1.0);
+          }
         if (!jumped) {
           for (int i : {0, 1}) {
             if (fired(i) >= 0 || !opt.stop_on_wheel_lift) continue;

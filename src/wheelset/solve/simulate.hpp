@@ -54,6 +54,7 @@ struct SimulationResult {
   long evaluations = 0;             ///< model evaluations (right-hand sides, events and outputs)
   double max_abs_y = 0;             ///< [m]
   double impact_energy = 0;         ///< kinetic energy lost in contact-jump impacts [J]
+  long tread_jumps = 0;             ///< crossings of contact jumps other than tread -> flange (plastic impacts)
   long hop_strikes = 0;             ///< flange strikes after which a rigid wheel would have hopped off its tread
   double max_LV[2] = {0, 0};        ///< per wheel [-]
   double min_N[2] = {1e300, 1e300}; ///< per wheel [N]
