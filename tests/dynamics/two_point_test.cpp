@@ -38,6 +38,37 @@ TEST(TwoPointContact, PressedAgainstTheFlangeTheWheelsetRestsOnTreadAndFlange) {
   EXPECT_TRUE(entered);
 }
 
+TEST(TwoPointContact, OnFlexibleRailsTheFlangingRailCarriesItsWheelsLateralForce) {
+  // As above on flexible rails: the strike is a plastic impact of wheelset and left rail together (the rail mass
+  // in the metric), then two-point contact with u_L locked at the jump while the rail deflects; at rest each rail
+  // spring carries the lateral force of its own wheel, k_r y_r = -sum F_y (spec §5.5).
+  const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml",
+                                   {"contact.two_point=true", "loads.lateral_force=40000", "simulation.speed=10",
+                                    "initial.y=0.0", "suspension.longitudinal_stiffness=1e6",
+                                    "suspension.longitudinal_damping=2e4", "rails.flexible=true", "rails.mass=200",
+                                    "rails.stiffness=2e7", "rails.damping=2e5"});
+  const WheelsetModel m(c.model, c.geometry, c.track);
+  solve::SimulationOptions o = c.simulation;
+  o.end_time = 2.0;
+  solve::Sample last;
+  const auto r = solve::simulate(m, c.initial, o, [&](const solve::Sample& s) { last = s; });
+  ASSERT_EQ(r.termination, solve::Termination::end_time) << r.message;
+  ASSERT_EQ(last.e.mode, ContactMode::two_point_left);
+  EXPECT_GT(r.impact_energy, 0.0);
+  // u_L is locked at its value at the strike, where the contact was at the jump with the rails nearly at rest; the
+  // rails' deflection since then shifts the free per-side position by about r0 phi'/2 (u_L - u_R) = 30 um
+  // (docs/model.md §5.1, departure), which the lock does not follow.
+  EXPECT_NEAR(last.x[kY] - last.x[kRailL], m.geometry().limits().flange_onset_left, 5e-5);
+  for (int k = 0; k < 3; ++k) EXPECT_GT(last.e.contact[k].N, 1e3) << "contact " << k;
+  double Fy[2] = {0, 0};
+  for (int k = 0; k < last.e.contacts; ++k) Fy[last.e.contact[k].wheel] += last.e.contact[k].force.y();
+  const double kr = c.model.rails.stiffness;
+  EXPECT_NEAR(kr * last.x[kRailL], -Fy[0], 0.005 * 40000.0);
+  EXPECT_NEAR(kr * last.x[kRailR], -Fy[1], 0.005 * 40000.0);
+  EXPECT_GT(last.x[kRailL], 1e-3);  // about 40 kN / 2e7 N/m = 2 mm, pushed outwards
+  EXPECT_NEAR(last.e.lateral_total, -40000.0, 0.005 * 40000.0);
+}
+
 TEST(ContactJumps, S1002OnUic60CrossesItsTreadJumpsWithPlasticImpacts) {
   // S1002 on UIC60 1:40 has contact jumps within the tread (about +-0.2 and +-4.9 mm): each crossing is an event
   // with a plastic impact (docs/model.md §5.6). A hunting run at 20 m/s crosses them many times, loses a little
