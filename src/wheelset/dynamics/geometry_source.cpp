@@ -77,8 +77,10 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
       F(fixed_side) = 0;
       Fy.row(fixed_side) = Eigen::RowVector2d::Unit(fixed_side);
     }
-    // Newton; across a contact jump (a kink of Phi) it can cycle, so after a few steps fall back to the plain
-    // fixed point y_i = u_i + r (phi - Phi_i), a contraction (r |dPhi/dy| < 1).
+    // Newton; across a contact jump (a kink of Phi, or a step of the table's yaw terms) it can cycle, so after a
+    // few steps it goes on with the plain fixed point y_i = u_i + r (phi - Phi_i). That is no contraction where a
+    // sample is on a flange branch (r0 dPhi/dy up to ~5); without convergence after 100 steps the last iterate is
+    // used (docs/model.md §9, open items).
     const Eigen::Vector2d d = it < 6 ? Eigen::Vector2d(Fy.partialPivLu().solve(F)) : F;
     y[0] -= d(0);
     y[1] -= d(1);

@@ -1,7 +1,7 @@
 #pragma once
 // What the wheelset model needs to know of the wheel-rail contact geometry at a wheelset position, and nothing
 // more: the kinematic constraint z(y, psi), phi(y, psi) with its derivatives, and each wheel's contact point.
-// Implemented by the geometry layer's contact tables (geometry_adapter.hpp) and, in the tests, by exact
+// Implemented by the geometry layer's contact tables (table_geometry.hpp) and, in the tests, by exact
 // reference problems. Frames and signs: docs/conventions.md.
 
 #include <vector>

@@ -153,7 +153,7 @@ WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x, double y_
   const double yr[2] = {flex ? x[kRailL] : 0.0, flex ? x[kRailR] : 0.0};
   const double yrd[2] = {flex ? x[kRailLd] : 0.0, flex ? x[kRailRd] : 0.0};
   const double u[2] = {x[kY] - yr[0], x[kY] - yr[1]};
-  RelativeConstraint tread, flange;  // the near (|y| below the jump) and far sides
+  RelativeConstraint tread, flange;  // the sides of smaller and of larger s y
   constraint_at_jump(k, y_jump, u, psi, tread, flange);
   // Where the wheelset comes from: the flange side if it is moving towards the centre relative to rail k.
   const bool from_flange = s * (x[kYd] - yrd[k]) < 0;

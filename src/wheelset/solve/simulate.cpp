@@ -38,8 +38,8 @@ namespace {
 using dynamics::ContactMode;
 
 // Event functions. 0, 1: normal force of contact 0 / 1 (left / right wheel; falling through 0: wheel lift, or in
-// two-point contact on that wheel the flange leaving); 2, 3 (single contact): u crosses the left / right contact
-// jump (tread <-> flange); 4, 5: u crosses the climb limit left / right; 6 (two-point contact): the tread normal
+// two-point contact on that wheel the flange leaving); 2, 3 (single contact): the left / right wheel's contact
+// position (WheelsetModel::contact_position) crosses its jump (tread <-> flange); 4, 5: it crosses the climb limit; 6 (two-point contact): the tread normal
 // force of the two-point wheel (falling: the tread lifts, flange-only contact); 7...: (single contact) a wheel's
 // contact crosses one of its other jumps (GeometryLimits::other_jumps, left then right).
 constexpr int kEvents = 7;
@@ -68,16 +68,16 @@ class WheelsetOde final : public OdeSystem {
     for (int c = 0; c < 2; ++c) g[c] = (ok ? scratch_.contact[c].N : memory_.N[c]) / W;
     if (!opt_.stop_on_wheel_lift && single) g[0] = g[1] = 1.0;
     // Where each wheel's contact is on the contact geometry (flexible rails: see WheelsetModel::contact_position).
-    const double uL = ok ? scratch_.g.sample_y[0] : model_.contact_position(0, x);
-    const double uR = ok ? scratch_.g.sample_y[1] : model_.contact_position(1, x);
-    g[2] = single ? uL - lim_.flange_onset_left : 1.0;
-    g[3] = single ? lim_.flange_onset_right - uR : 1.0;
-    g[4] = opt_.stop_on_climb ? uL - lim_.climb_left : -1.0;
-    g[5] = opt_.stop_on_climb ? lim_.climb_right - uR : -1.0;
+    const double pL = ok ? scratch_.g.sample_y[0] : model_.contact_position(0, x);
+    const double pR = ok ? scratch_.g.sample_y[1] : model_.contact_position(1, x);
+    g[2] = single ? pL - lim_.flange_onset_left : 1.0;
+    g[3] = single ? lim_.flange_onset_right - pR : 1.0;
+    g[4] = opt_.stop_on_climb ? pL - lim_.climb_left : -1.0;
+    g[5] = opt_.stop_on_climb ? lim_.climb_right - pR : -1.0;
     g[6] = single ? 1.0 : (ok ? scratch_.contact[2].N : memory_.N[2]) / W;
     int i = kEvents;
     for (int w = 0; w < 2; ++w)
-      for (double yj : lim_.other_jumps[w]) g[i++] = single ? (w == 0 ? uL : uR) - yj : 1.0;
+      for (double yj : lim_.other_jumps[w]) g[i++] = single ? (w == 0 ? pL : pR) - yj : 1.0;
   }
   bool eval(double t, const double* x, double* dxdt, Evaluation& e) {
     ++evaluations;
