@@ -39,6 +39,26 @@ ContactPoint lerp_contact(const ContactPoint& a, const ContactPoint& b, double w
   return c;
 }
 
+}  // namespace
+
+ContactPoint interpolate_contact(const ContactPoint& a, const ContactPoint& b, double y, double x0, double x1,
+                                 double q) {
+  ContactPoint r = lerp_contact(a, b, (y - x0) / (x1 - x0));
+  const core::Eval3 er = core::hermite3(y, x0, x1, a.r, a.dr_dy, b.r, b.dr_dy);
+  const core::Eval3 ed = core::hermite3(y, x0, x1, a.delta, a.ddelta_dy, b.delta, b.ddelta_dy);
+  const core::Eval3 ea = core::hermite3(y, x0, x1, a.a, a.da_dy, b.a, b.da_dy);
+  r.r = er.f + q * r.r_psipsi;
+  r.dr_dy = er.d1;
+  r.delta = ed.f;
+  r.ddelta_dy = ed.d1;
+  r.a = ea.f;
+  r.da_dy = ea.d1;
+  r.A = std::cos(r.delta) / (2 * r.r);
+  return r;
+}
+
+namespace {
+
 /// Fills NaN derivatives of f (value, d1, d2 stored via accessors) with those of a not-a-knot spline.
 template <class Get, class Set>
 void fill_derivatives(std::vector<TablePoint>& b, Get get, Set set) {
@@ -196,17 +216,7 @@ TableSample ContactTable::at(double y, double psi) const noexcept {
   for (int i = 0; i < 2; ++i) {
     const ContactPoint& a = p0.wheel[i].contact[0];
     const ContactPoint& c = p1.wheel[i].contact[0];
-    ContactPoint r = lerp_contact(a, c, w);
-    const core::Eval3 er = core::hermite3(y, x0, x1, a.r, a.dr_dy, c.r, c.dr_dy);
-    const core::Eval3 ed = core::hermite3(y, x0, x1, a.delta, a.ddelta_dy, c.delta, c.ddelta_dy);
-    const core::Eval3 ea = core::hermite3(y, x0, x1, a.a, a.da_dy, c.a, c.da_dy);
-    r.r = er.f + q * r.r_psipsi;
-    r.dr_dy = er.d1;
-    r.delta = ed.f;
-    r.ddelta_dy = ed.d1;
-    r.a = ea.f;
-    r.da_dy = ea.d1;
-    r.A = std::cos(r.delta) / (2 * r.r);
+    ContactPoint r = interpolate_contact(a, c, y, x0, x1, q);
     r.gap = 0;
     r.zone = r.delta >= info_.flange_angle_threshold ? Zone::flange : Zone::tread;
     auto& wc = s.wheel[i];

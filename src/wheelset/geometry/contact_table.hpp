@@ -80,6 +80,12 @@ struct ContactPoint {
   bool hertzian() const { return A > 0 && B > 0; }
 };
 
+/// The active contact at y between two tabulated points at x0 (`a`) and x1 (`b`): r, delta and a by cubic Hermite
+/// with their y-derivatives, the other fields linearly (the zone of the nearer point), r raised by
+/// q r_psipsi (q = psi^2/2, the yaw term), and the rolling-direction curvature A = cos(delta)/(2 r).
+ContactPoint interpolate_contact(const ContactPoint& a, const ContactPoint& b, double y, double x0, double x1,
+                                 double q = 0);
+
 /// The contacts of one wheel at one y: contact[0] is the active one; contact[1], if count == 2, the second
 /// (two-point) candidate: touching when gap <= two_point_tolerance, else the nearest other gap minimum.
 struct WheelContacts {

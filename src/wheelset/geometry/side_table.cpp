@@ -44,27 +44,7 @@ SideSample SideTable::at(double u) const noexcept {
   s.h = h.f;
   s.h_u = h.d1;
   s.h_uu = h.d2;
-  const double w = (u - p0.u) / (p1.u - p0.u);
-  const ContactPoint& a = p0.contacts.contact[0];
-  const ContactPoint& c = p1.contacts.contact[0];
-  ContactPoint r = w < 0.5 ? a : c;
-  auto lerp = [&](double x, double y) { return x + (y - x) * w; };
-  const core::Eval3 er = core::hermite3(u, p0.u, p1.u, a.r, a.dr_dy, c.r, c.dr_dy);
-  const core::Eval3 ed = core::hermite3(u, p0.u, p1.u, a.delta, a.ddelta_dy, c.delta, c.ddelta_dy);
-  const core::Eval3 ea = core::hermite3(u, p0.u, p1.u, a.a, a.da_dy, c.a, c.da_dy);
-  r.r = er.f;
-  r.dr_dy = er.d1;
-  r.delta = ed.f;
-  r.ddelta_dy = ed.d1;
-  r.a = ea.f;
-  r.da_dy = ea.d1;
-  r.y_rail = lerp(a.y_rail, c.y_rail);
-  r.rail_local = lerp(a.rail_local, c.rail_local);
-  r.wheel_local = lerp(a.wheel_local, c.wheel_local);
-  r.k_wheel = lerp(a.k_wheel, c.k_wheel);
-  r.k_rail = lerp(a.k_rail, c.k_rail);
-  r.A = std::cos(r.delta) / (2 * r.r);
-  r.B = lerp(a.B, c.B);
+  ContactPoint r = interpolate_contact(p0.contacts.contact[0], p1.contacts.contact[0], u, p0.u, p1.u);
   s.contact = r;
   return s;
 }
