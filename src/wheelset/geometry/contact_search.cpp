@@ -235,23 +235,21 @@ class Searcher {
       double a = lo, b = hi;
       bool a_end = a <= t_.wheel_Y_min(s), b_end = b >= t_.wheel_Y_max(s);
       Gap ga = gap(s, a, y, phi), gb = gap(s, b, y, phi);
-      if (!ga.valid) {
-        double p = a, q = x;
-        for (int k = 0; k < 60 && q - p > 1e-14; ++k) {
-          const double m = 0.5 * (p + q);
-          (gap(s, m, y, phi).valid ? q : p) = m;
+      // Where an end has no gap (the rail does not reach below it), bisect towards x for the last point that has.
+      auto valid_edge = [&](double bad, double good) {
+        for (int k = 0; k < 60 && std::abs(good - bad) > 1e-14; ++k) {
+          const double m = 0.5 * (bad + good);
+          (gap(s, m, y, phi).valid ? good : bad) = m;
         }
-        a = q;
+        return good;
+      };
+      if (!ga.valid) {
+        a = valid_edge(a, x);
         ga = gap(s, a, y, phi);
         a_end = true;
       }
       if (!gb.valid) {
-        double p = x, q = b;
-        for (int k = 0; k < 60 && q - p > 1e-14; ++k) {
-          const double m = 0.5 * (p + q);
-          (gap(s, m, y, phi).valid ? p : q) = m;
-        }
-        b = p;
+        b = valid_edge(b, x);
         gb = gap(s, b, y, phi);
         b_end = true;
       }
