@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "test_util.hpp"
 #include "wheelset/io/case_file.hpp"
@@ -10,18 +12,34 @@
 namespace wheelset::dynamics {
 namespace {
 
-TEST(TwoPointContact, PressedAgainstTheFlangeTheWheelsetRestsOnTreadAndFlange) {
-  // A 40 kN lateral force to the left on a yaw-restrained wheelset at 10 m/s: it moves to the left flange, the
-  // strike locks it in two-point contact, and it stays there with tread, flange and the right wheel all loaded.
-  const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml",
-                                   {"contact.two_point=true", "loads.lateral_force=40000", "simulation.speed=10",
-                                    "initial.y=0.0", "suspension.longitudinal_stiffness=1e6",
-                                    "suspension.longitudinal_damping=2e4"});
-  const WheelsetModel m(c.model, c.geometry, c.track);
+// A 40 kN lateral force to the left on a yaw-restrained wheelset at 10 m/s for 2 s (the paper's cg_load case with
+// `extra` overrides): it moves to the left flange and the strike locks it in two-point contact.
+struct PressedRun {
+  io::Case c;
+  WheelsetModel m;
+  solve::SimulationResult r;
+  solve::Sample last;
+};
+PressedRun press_to_the_left_flange(const std::vector<std::string>& extra) {
+  std::vector<std::string> set = {"contact.two_point=true", "loads.lateral_force=40000", "simulation.speed=10",
+                                  "initial.y=0.0", "suspension.longitudinal_stiffness=1e6",
+                                  "suspension.longitudinal_damping=2e4"};
+  set.insert(set.end(), extra.begin(), extra.end());
+  io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml", set);
+  WheelsetModel m(c.model, c.geometry, c.track);
   solve::SimulationOptions o = c.simulation;
   o.end_time = 2.0;
   solve::Sample last;
-  const auto r = solve::simulate(m, c.initial, o, [&](const solve::Sample& s) { last = s; });
+  const solve::SimulationResult r = solve::simulate(m, c.initial, o, [&](const solve::Sample& s) { last = s; });
+  return {std::move(c), std::move(m), r, last};
+}
+
+TEST(TwoPointContact, PressedAgainstTheFlangeTheWheelsetRestsOnTreadAndFlange) {
+  // It stays there with tread, flange and the right wheel all loaded.
+  const PressedRun run = press_to_the_left_flange({});
+  const WheelsetModel& m = run.m;
+  const solve::SimulationResult& r = run.r;
+  const solve::Sample& last = run.last;
   ASSERT_EQ(r.termination, solve::Termination::end_time) << r.message;
   ASSERT_EQ(last.e.mode, ContactMode::two_point_left);
   EXPECT_NEAR(last.x[kY], m.geometry().limits().flange_onset_left, 1e-8);
@@ -42,16 +60,12 @@ TEST(TwoPointContact, OnFlexibleRailsTheFlangingRailCarriesItsWheelsLateralForce
   // As above on flexible rails: the strike is a plastic impact of wheelset and left rail together (the rail mass
   // in the metric), then two-point contact with u_L locked at the jump while the rail deflects; at rest each rail
   // spring carries the lateral force of its own wheel, k_r y_r = -sum F_y (spec §5.5).
-  const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml",
-                                   {"contact.two_point=true", "loads.lateral_force=40000", "simulation.speed=10",
-                                    "initial.y=0.0", "suspension.longitudinal_stiffness=1e6",
-                                    "suspension.longitudinal_damping=2e4", "rails.flexible=true", "rails.mass=200",
-                                    "rails.stiffness=2e7", "rails.damping=2e5"});
-  const WheelsetModel m(c.model, c.geometry, c.track);
-  solve::SimulationOptions o = c.simulation;
-  o.end_time = 2.0;
-  solve::Sample last;
-  const auto r = solve::simulate(m, c.initial, o, [&](const solve::Sample& s) { last = s; });
+  const PressedRun run = press_to_the_left_flange(
+      {"rails.flexible=true", "rails.mass=200", "rails.stiffness=2e7", "rails.damping=2e5"});
+  const io::Case& c = run.c;
+  const WheelsetModel& m = run.m;
+  const solve::SimulationResult& r = run.r;
+  const solve::Sample& last = run.last;
   ASSERT_EQ(r.termination, solve::Termination::end_time) << r.message;
   ASSERT_EQ(last.e.mode, ContactMode::two_point_left);
   EXPECT_GT(r.impact_energy, 0.0);
