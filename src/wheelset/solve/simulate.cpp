@@ -244,7 +244,8 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
         // root of N next to a jump is the jump.
         for (int w : {0, 1}) {
           const double yf = w == 0 ? lim.flange_onset_left : lim.flange_onset_right;
-          const bool near_jump = std::abs(model.contact_position(w, x.data()) - yf) < 1e-6 && (fired(0) != 0 || fired(1) != 0);
+          const bool near_jump =
+              (fired(0) != 0 || fired(1) != 0) && std::abs(model.contact_position(w, x.data()) - yf) < 1e-6;
           if (fired(2 + w) == 0 && !near_jump) continue;
           jumped = true;
           if (fired(2 + w) > 0) res.events.push_back({t, "flange_contact_begin", w == 0 ? "left" : "right"});
@@ -255,7 +256,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
         for (int w : {0, 1})
           for (double yj : lim.other_jumps[w]) {
             if (ode.mode != ContactMode::single) break;
-            const bool near_jump = std::abs(model.contact_position(w, x.data()) - yj) < 1e-6 && fired(w) != 0;
+            const bool near_jump = fired(w) != 0 && std::abs(model.contact_position(w, x.data()) - yj) < 1e-6;
             if (fired(i_event++) == 0 && !near_jump) continue;
             jumped = true;
             place_at(w, yj, 0.0);
