@@ -329,16 +329,15 @@ TEST(SteadyStateTwoPointFlexible, TheLockPutsTheFlangingWheelsContactAtTheJump) 
       EXPECT_TRUE(s.e.contact[wheel].geometry.flange);
       EXPECT_FALSE(s.e.contact[2].geometry.flange);
       // The flexible-rail construction (docs/model.md §5.1) puts wheel k's contact at the jump: with y_k = y_f and
-      // the other wheel at its sample, y_i + r0 Phi(y_i) = u_i + r0 phi holds for both wheels, u_i = y - y_ri.
-      // (WheelsetModel::contact_position, the free iteration of the same construction, does not converge here: see
-      // docs/model.md §6.)
+      // the other wheel at its sample, y_i + r0 Phi(y_i) = u_i + r0 phi holds for both wheels, u_i = y - y_ri, Phi
+      // as each wheel sees it (side_sample: the other wheel's sample is 2 mm beyond wheel k's jump).
       const double u[2] = {s.y - s.rail_deflection[0], s.y - s.rail_deflection[1]};
       dynamics::RelativeConstraint g;
       m.geometry().at_relative(u[0], u[1], psi, g, wheel, jump(m, wheel));
       EXPECT_EQ(g.sample_y[wheel], jump(m, wheel));
       for (int i = 0; i < 2; ++i) {
         dynamics::ConstraintGeometry rigid;
-        m.geometry().at(g.sample_y[i], psi, rigid);
+        m.geometry().side_sample(i, g.sample_y[i], g.sample_y[1 - i], psi, rigid);
         EXPECT_NEAR(g.sample_y[i] + r_nominal(m) * rigid.phi, u[i] + r_nominal(m) * g.phi, 1e-12) << "wheel " << i;
       }
       // u_k = y - y_rk is the jump up to the construction's rolling shift (r0 phi' ~ 1.4 % of u_L - u_R).
@@ -435,10 +434,10 @@ TEST(SteadyStateTwoPointFlexible, EachRailsDeflectionBalancesItsWheelsLateralFor
 
 TEST(SteadyStateTwoPointFlexible, VeryStiffRailsGiveTheRigidTwoPointSolutionAtTheSameLateralForce) {
   // k_r = 1e10 N/m, flanging rail deflected by 3 um (30 kN): the flexible solution's required Q, applied as Q_in on
-  // rigid rails, gives the same normal-force split within 1e-4 W. At zero yaw every difference shrinks as 1/k_r
-  // (checked at 1e12 N/m). With yaw a finite difference remains (N 4-5 N, beta up to 3.6e-4 rad/s or 0.3 %, M 0.3 % at 5 mrad): the
-  // other wheel's contact is sampled just beyond the flanging wheel's jump (on rigid rails just before it), and the
-  // contact table's yaw correction (psi^2 terms per branch) and contacts change discontinuously there.
+  // rigid rails, gives the same normal-force split within 1e-4 W, and every difference shrinks as 1/k_r (checked at
+  // 1e12 N/m), with yaw too (measured at 5 mrad: N 0.26 -> 0.0027 N, beta 1.8e-5 -> 1.8e-7 rad/s). Before the
+  // other wheel's sample was kept on the flanging wheel's branch (GeometrySource::side_sample) a finite difference
+  // remained with yaw (N 4-5 N, M 0.3 %): the table's per-branch yaw terms step at the jump.
   const WheelsetModel rigid = haque_model();
   const double W = rigid.axle_load();
   for (int wheel : {0, 1})
@@ -464,11 +463,9 @@ TEST(SteadyStateTwoPointFlexible, VeryStiffRailsGiveTheRigidTwoPointSolutionAtTh
         EXPECT_LT(dbeta[stiffer], 5e-4);  // rad/s: r0 beta / V within 7e-6
         EXPECT_LT(dM[stiffer], 4e-3 * std::abs(r.required_yaw_moment));
       }
-      if (psi == 0.0) {
-        EXPECT_LT(dN[1], 0.02 * dN[0] + 1e-9 * W);
-        EXPECT_LT(dbeta[1], 0.02 * dbeta[0] + 1e-9);
-        EXPECT_LT(dM[1], 0.02 * dM[0] + 1e-6);
-      }
+      EXPECT_LT(dN[1], 0.02 * dN[0] + 1e-9 * W);
+      EXPECT_LT(dbeta[1], 0.02 * dbeta[0] + 1e-9);
+      EXPECT_LT(dM[1], 0.02 * dM[0] + 1e-6);
     }
 }
 

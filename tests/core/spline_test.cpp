@@ -82,5 +82,35 @@ TEST(Brent, FindsABracketedRootAndReportsAMissingBracket) {
   EXPECT_FALSE(n.converged);
 }
 
+TEST(SafeguardedNewton, ConvergesWherePlainNewtonCycles) {
+  // sign(x) sqrt(|x - 1|): Newton jumps from 1 + d to 1 - d for ever; the bracket ends that.
+  auto f = [](double x, double& d) {
+    const double t = x - 1;
+    d = 0.5 / std::sqrt(std::abs(t));
+    return std::copysign(std::sqrt(std::abs(t)), t);
+  };
+  const auto r = core::safeguarded_newton(f, 1.3, 1e-3, 1e-13);
+  EXPECT_TRUE(r.converged);
+  EXPECT_NEAR(r.x, 1.0, 1e-12);
+  // A kink (slope 1, then 6, the shape of y + r0 Phi(y) at a flange jump) from either side.
+  auto kink = [](double x, double& d) {
+    d = x < 0.008 ? 1.0 : 6.0;
+    return x < 0.008 ? x - 0.009 : 0.008 - 0.009 + 6 * (x - 0.008);
+  };
+  for (double x0 : {0.0, 0.0085, 0.02}) {
+    const auto k = core::safeguarded_newton(kink, x0, 1e-4, 1e-15);
+    EXPECT_TRUE(k.converged) << x0;
+    EXPECT_NEAR(k.x, 0.008 + 0.001 / 6, 1e-14) << x0;
+  }
+  // Without a root: not converged, no exception.
+  const auto n = core::safeguarded_newton(
+      [](double x, double& d) {
+        d = 2 * x;
+        return x * x + 1;
+      },
+      0.5, 1e-3, 1e-12, 40);
+  EXPECT_FALSE(n.converged);
+}
+
 }  // namespace
 }  // namespace wheelset::test

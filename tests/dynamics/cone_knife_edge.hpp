@@ -24,6 +24,13 @@ class ConeOnKnifeEdges final : public dynamics::GeometrySource {
     solve(y, y, psi, z00, p00, &contacts);
     g.wheel[0] = contacts.wheel[0];
     g.wheel[1] = contacts.wheel[1];
+    {
+      dynamics::RelativeConstraint cp, cm;
+      double zz, pp;
+      solve(y + hy, y + hy, psi, zz, pp, &cp);
+      solve(y - hy, y - hy, psi, zz, pp, &cm);
+      for (int i = 0; i < 2; ++i) g.wheel[i].axial_y = (cp.wheel[i].axial - cm.wheel[i].axial) / (2 * hy);
+    }
     solve(y + hy, y + hy, psi, zpy, ppy);
     solve(y - hy, y - hy, psi, zmy, pmy);
     solve(y, y, psi + hp, zpp, ppp);

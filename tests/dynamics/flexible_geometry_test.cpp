@@ -1,5 +1,6 @@
 // The constraint of flexible rails built from the rigid constraint of each side (combine_sides, spec §2.3
-// option (b)) against the exact constraint of a cone on two independently displaced knife edges.
+// option (b)) against the exact constraint of a cone on two independently displaced knife edges, and on the
+// paper's contact table where one wheel's sample crosses the other wheel's contact jump.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +8,7 @@
 
 #include "dynamics/cone_knife_edge.hpp"
 #include "wheelset/dynamics/geometry_source.hpp"
+#include "wheelset/io/case_file.hpp"
 
 namespace wheelset::dynamics {
 namespace {
@@ -17,7 +19,7 @@ TEST(CombineSides, EqualDisplacementsGiveTheRigidConstraint) {
   const test::ConeOnKnifeEdges cone(lambda, r0, a0);
   ConstraintGeometry g;
   cone.at(0.004, 0.003, g);
-  const RelativeConstraint r = combine_sides(g, g, 0.7);  // any half spacing: exact at u_L = u_R
+  const RelativeConstraint r = combine_sides(g, g);  // exact at u_L = u_R
   EXPECT_NEAR(r.z, g.z, 1e-15);
   EXPECT_NEAR(r.phi, g.phi, 1e-15);
   EXPECT_NEAR(r.z_q[0] + r.z_q[1], g.z_y, 1e-14);
@@ -49,6 +51,36 @@ TEST(CombineSides, UnequalDisplacementsMatchTheExactConstraint) {
     // The rolling shift moves each side's sample off u_i.
     EXPECT_GT(std::abs(approx.sample_y[0] - uL), 1e-7);
   }
+}
+
+TEST(AtRelative, IsSmoothWhereASampleCrossesTheOtherWheelsJump) {
+  // The paper's AAR 1:20 / 136RE table, the right wheel's flange jump at y = -8 mm. The left rail has moved less
+  // than the right one, so the left wheel's sample reaches -8 mm while the right wheel is still on its tread (a
+  // state of the flexible-rail run of cg_load at 30 m/s, at yaw -1.6 mrad). On the rigid table the right wheel is
+  // on its flange beyond -8 mm, and with yaw the table's yaw terms step there: the left wheel must see neither.
+  const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml");
+  const GeometrySource& geo = *c.geometry;
+  const double jump = geo.limits().flange_onset_right, uR = jump + 5.1e-5, psi = -1.6e-3, du = 2e-7;
+  ASSERT_NEAR(jump, -0.008, 1e-4);
+  RelativeConstraint prev;
+  geo.at_relative(jump + 2e-5, uR, psi, prev);
+  bool crossed = false;
+  for (double uL = jump + 2e-5 - du; uL > jump - 2e-5; uL -= du) {
+    RelativeConstraint g;
+    geo.at_relative(uL, uR, psi, g);
+    ASSERT_TRUE(g.converged) << uL;
+    crossed |= g.sample_y[0] < jump;
+    EXPECT_FALSE(g.wheel[1].flange);
+    // The left wheel's own tread geometry: a curvature of order 1/m, no spike.
+    EXPECT_LT(std::abs(g.z_qq[0][0]), 50.0) << uL;
+    EXPECT_LT(std::abs(g.phi_qq[0][0]), 50.0) << uL;
+    // Continuous, with the gradient of the function it evaluates (trapezoidal rule over the step).
+    EXPECT_NEAR(g.z - prev.z, -0.5 * (g.z_q[0] + prev.z_q[0]) * du, 1e-6 * std::abs(g.z_q[0]) * du + 1e-14) << uL;
+    EXPECT_NEAR(g.phi - prev.phi, -0.5 * (g.phi_q[0] + prev.phi_q[0]) * du, 1e-5 * std::abs(g.phi_q[0]) * du + 1e-14)
+        << uL;
+    prev = g;
+  }
+  EXPECT_TRUE(crossed);
 }
 
 }  // namespace

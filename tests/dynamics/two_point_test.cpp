@@ -1,6 +1,7 @@
 // Two-point contact on rigid rails (docs/model.md §5.6), on the paper's AAR 1:20 / 136RE geometry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -81,6 +82,33 @@ TEST(TwoPointContact, OnFlexibleRailsTheFlangingRailCarriesItsWheelsLateralForce
   EXPECT_NEAR(kr * last.x[kRailR], -Fy[1], 0.005 * 40000.0);
   EXPECT_GT(last.x[kRailL], 1e-3);  // about 40 kN / 2e7 N/m = 2 mm, pushed outwards
   EXPECT_NEAR(last.e.lateral_total, -40000.0, 0.005 * 40000.0);
+}
+
+TEST(TwoPointContact, OnFlexibleRailsAHuntingWheelsetStrikesBothFlangesAndKeepsItsTreads) {
+  // cg_load at 30 m/s on flexible rails, the first four flange strikes (right, left, right, left). The rails deflect
+  // unequally, so before each strike the other wheel's per-side sample crosses the striking wheel's jump on the
+  // rigid table (docs/model.md §5.1). Each strike must give two-point contact with every contact carrying load; it
+  // once gave a spurious tread lift and flange-only contact (L/V 2.45 at 3 kN), later a wheel lift at 1.26 s.
+  const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml",
+                                   {"rails.flexible=true", "rails.mass=200", "rails.stiffness=2e7",
+                                    "rails.damping=2e5", "simulation.end_time=1.6"});
+  const WheelsetModel m(c.model, c.geometry, c.track);
+  double min_N = 1e300, max_LV = 0;  // min_N: of the tread contacts (a flange contact starts and ends at 0)
+  const auto r = solve::simulate(m, c.initial, c.simulation, [&](const solve::Sample& s) {
+    for (int k = 0; k < s.e.contacts; ++k)
+      if (!s.e.contact[k].geometry.flange) min_N = std::min(min_N, s.e.contact[k].N);
+    max_LV = std::max({max_LV, s.e.LV[0], s.e.LV[1]});
+  });
+  ASSERT_EQ(r.termination, solve::Termination::end_time) << r.message;
+  int strikes = 0;
+  for (const auto& ev : r.events) {
+    strikes += ev.kind == "two_point_contact_begin";
+    EXPECT_NE(ev.kind, "tread_lift") << ev.t;
+  }
+  EXPECT_EQ(strikes, 4);
+  // Measured: 41 kN (the axle load is 89 kN) and 0.20, the same as on rigid rails.
+  EXPECT_GT(min_N, 0.3 * m.axle_load());
+  EXPECT_LT(max_LV, 0.3);
 }
 
 TEST(ContactJumps, S1002OnUic60CrossesItsTreadJumpsWithPlasticImpacts) {

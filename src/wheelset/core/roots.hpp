@@ -84,4 +84,54 @@ RootResult brent(F&& f, double a, double b, double tol, int max_evaluations = 10
   return res;
 }
 
+/// Root of a piecewise-smooth scalar function by Newton's method made safe with bisection (the idea of
+/// Numerical Recipes' rtsafe): f(x, df) returns f and sets df = f'(x). Every point seen with f < 0 or f > 0
+/// narrows a bracket; once there is one, a Newton step that leaves it, or that did not halve |f|, is replaced by
+/// bisection; before there is one, a step without a usable derivative expands by doubling from `step`. Converges
+/// on any sign change, also across kinks where plain Newton cycles. tol: absolute tolerance on x.
+template <class F>
+RootResult safeguarded_newton(F&& f, double x0, double step, double tol, int max_evaluations = 100) {
+  RootResult res;
+  double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo;  // points with f < 0 and f > 0
+  double x = x0, f_prev = std::numeric_limits<double>::infinity();
+  while (res.evaluations < max_evaluations) {
+    double df = 0;
+    const double fx = f(x, df);
+    ++res.evaluations;
+    if (!std::isfinite(fx)) return res;
+    if (std::abs(fx) < std::abs(res.fx) || std::isnan(res.fx)) {
+      res.x = x;
+      res.fx = fx;
+    }
+    if (fx == 0) {
+      res.converged = true;
+      return res;
+    }
+    (fx < 0 ? lo : hi) = x;
+    const bool bracket = !std::isnan(lo) && !std::isnan(hi);
+    res.bracketed = res.bracketed || bracket;
+    double xn = x - fx / df;
+    const bool newton_ok = std::isfinite(xn) && df != 0;
+    if (bracket) {
+      const bool inside = newton_ok && (xn - lo) * (xn - hi) < 0;
+      if (!inside || std::abs(fx) > 0.5 * std::abs(f_prev)) xn = 0.5 * (lo + hi);
+      if (std::abs(hi - lo) <= tol) {
+        res.converged = true;
+        return res;
+      }
+    } else if (!newton_ok) {
+      xn = x - (fx > 0 ? step : -step);
+      step *= 2;
+    }
+    f_prev = fx;
+    if (std::abs(xn - x) <= tol) {  // the last step is taken (res.fx is that of the point before it)
+      res.x = xn;
+      res.converged = true;
+      return res;
+    }
+    x = xn;
+  }
+  return res;
+}
+
 }  // namespace wheelset::core

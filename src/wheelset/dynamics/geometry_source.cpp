@@ -2,6 +2,11 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
+#include <cmath>
+
+#include "wheelset/core/roots.hpp"
+
 namespace wheelset::dynamics {
 
 RelativeConstraint split(const ConstraintGeometry& g) {
@@ -27,28 +32,57 @@ RelativeConstraint split(const ConstraintGeometry& g) {
   return r;
 }
 
-RelativeConstraint combine_sides(const ConstraintGeometry& L, const ConstraintGeometry& R, double a) {
-  // z = (Z_L + Z_R)/2 + a (Phi_L - Phi_R)/2 and phi = (Z_L - Z_R)/(2a) + (Phi_L + Phi_R)/2: each is a sum of a
-  // function of (u_L, psi) and one of (u_R, psi), so the mixed u_L u_R derivatives vanish.
-  auto combine = [](double zl, double pl, double zr, double pr, double a_, double& z, double& phi) {
-    z = 0.5 * (zl + zr) + 0.5 * a_ * (pl - pr);
-    phi = 0.5 * (zl - zr) / a_ + 0.5 * (pl + pr);
-  };
-  RelativeConstraint r;
-  combine(L.z, L.phi, R.z, R.phi, a, r.z, r.phi);
-  // d/du_L only sees the left sample, d/du_R only the right one.
-  combine(L.z_y, L.phi_y, 0, 0, a, r.z_q[0], r.phi_q[0]);
-  combine(0, 0, R.z_y, R.phi_y, a, r.z_q[1], r.phi_q[1]);
-  combine(L.z_psi, L.phi_psi, R.z_psi, R.phi_psi, a, r.z_q[2], r.phi_q[2]);
-  combine(L.z_yy, L.phi_yy, 0, 0, a, r.z_qq[0][0], r.phi_qq[0][0]);
-  combine(0, 0, R.z_yy, R.phi_yy, a, r.z_qq[1][1], r.phi_qq[1][1]);
-  combine(L.z_ypsi, L.phi_ypsi, 0, 0, a, r.z_qq[0][2], r.phi_qq[0][2]);
-  combine(0, 0, R.z_ypsi, R.phi_ypsi, a, r.z_qq[1][2], r.phi_qq[1][2]);
-  combine(L.z_psipsi, L.phi_psipsi, R.z_psipsi, R.phi_psipsi, a, r.z_qq[2][2], r.phi_qq[2][2]);
-  for (int i = 0; i < 2; ++i) {
-    r.z_qq[2][i] = r.z_qq[i][2];
-    r.phi_qq[2][i] = r.phi_qq[i][2];
+namespace {
+
+/// A function of v = (y_L, y_R, psi) with its gradient and Hessian (second-order forward differentiation): the
+/// algebra of combine_sides, so that its derivatives are those of the function it evaluates.
+struct Jet {
+  double f = 0;
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+};
+Jet operator+(const Jet& a, const Jet& b) { return {a.f + b.f, a.g + b.g, a.H + b.H}; }
+Jet operator-(const Jet& a, const Jet& b) { return {a.f - b.f, a.g - b.g, a.H - b.H}; }
+Jet operator*(const Jet& a, const Jet& b) {
+  return {a.f * b.f, a.f * b.g + b.f * a.g, a.f * b.H + b.f * a.H + a.g * b.g.transpose() + b.g * a.g.transpose()};
+}
+Jet inverse(const Jet& a) {
+  const double i = 1 / a.f;
+  return {i, -i * i * a.g, -i * i * a.H + 2 * i * i * i * a.g * a.g.transpose()};
+}
+/// A quantity of the sample of side i: a function of v_i (that sample's y) and of psi.
+Jet side_jet(int i, double f, double f_y, double f_psi = 0, double f_yy = 0, double f_ypsi = 0, double f_psipsi = 0) {
+  Jet j;
+  j.f = f;
+  j.g(i) = f_y;
+  j.g(2) = f_psi;
+  j.H(i, i) = f_yy;
+  j.H(i, 2) = j.H(2, i) = f_ypsi;
+  j.H(2, 2) = f_psipsi;
+  return j;
+}
+void store(const Jet& j, double& f, double f_q[3], double f_qq[3][3]) {
+  f = j.f;
+  for (int p = 0; p < 3; ++p) {
+    f_q[p] = j.g(p);
+    for (int q = 0; q < 3; ++q) f_qq[p][q] = j.H(p, q);
   }
+}
+
+}  // namespace
+
+RelativeConstraint combine_sides(const ConstraintGeometry& L, const ConstraintGeometry& R) {
+  const Jet ZL = side_jet(0, L.z, L.z_y, L.z_psi, L.z_yy, L.z_ypsi, L.z_psipsi);
+  const Jet PL = side_jet(0, L.phi, L.phi_y, L.phi_psi, L.phi_yy, L.phi_ypsi, L.phi_psipsi);
+  const Jet ZR = side_jet(1, R.z, R.z_y, R.z_psi, R.z_yy, R.z_ypsi, R.z_psipsi);
+  const Jet PR = side_jet(1, R.phi, R.phi_y, R.phi_psi, R.phi_yy, R.phi_ypsi, R.phi_psipsi);
+  const Jet aL = side_jet(0, L.wheel[0].axial, L.wheel[0].axial_y);
+  const Jet aR = side_jet(1, R.wheel[1].axial, R.wheel[1].axial_y);
+  const Jet HL = ZL + aL * PL, HR = ZR - aR * PR;  // each wheel's own contact height (first order in roll)
+  const Jet iA = inverse(aL + aR);
+  RelativeConstraint r;
+  store((aR * HL + aL * HR) * iA, r.z, r.z_q, r.z_qq);
+  store((HL - HR) * iA, r.phi, r.phi_q, r.phi_qq);
   r.wheel[0] = L.wheel[0];
   r.wheel[1] = R.wheel[1];
   return r;
@@ -56,39 +90,49 @@ RelativeConstraint combine_sides(const ConstraintGeometry& L, const ConstraintGe
 
 void GeometrySource::at_relative(double u_left, double u_right, double psi, RelativeConstraint& out,
                                  int fixed_side, double fixed_y) const {
-  const double a = centred_half_spacing(), r = nominal_radius();
+  const double r = nominal_radius();
   const double u[2] = {u_left, u_right};
   double y[2] = {u_left, u_right};
   if (fixed_side >= 0) y[fixed_side] = fixed_y;
   ConstraintGeometry s[2];
   RelativeConstraint c;  // derivatives with respect to v = (y_L, y_R, psi)
+  // Given the roll phi, each free sample solves w_i(y) = y + r Phi(y) = u_i + r phi, which is monotone in y; the
+  // roll then solves G(phi) = phi - phi(y_L(phi), y_R(phi)) = 0. Both scalar solves are safeguarded and converge
+  // across the kinks of Phi at contact jumps, where Newton on the coupled pair (y_L, y_R) cycled: with the
+  // wheelset at a flange, the other wheel's sample lies beyond that flange's jump on the rigid table.
+  bool converged = true;
+  auto place = [&](int i, double phi) {
+    if (i != fixed_side) {
+      const double target = u[i] + r * phi;
+      const core::RootResult p = core::safeguarded_newton(
+          [&](double yi, double& d) {
+            side_sample(i, yi, y[1 - i], psi, s[i]);
+            d = 1 + r * s[i].phi_y;
+            return yi + r * s[i].phi - target;
+          },
+          y[i], 1e-4, 1e-15);
+      converged = converged && p.converged;
+      y[i] = p.x;
+    }
+    side_sample(i, y[i], y[1 - i], psi, s[i]);
+  };
+  auto residual = [&](double phi, double& dG) {
+    place(0, phi);
+    place(1, phi);
+    c = combine_sides(s[0], s[1]);
+    dG = 1;
+    for (int i = 0; i < 2; ++i)
+      if (i != fixed_side) dG -= c.phi_q[i] * r / (1 + r * s[i].phi_y);
+    return phi - c.phi;
+  };
+  side_sample(0, y[0], y[1], psi, s[0]);
+  side_sample(1, y[1], y[0], psi, s[1]);
+  const core::RootResult roll = core::safeguarded_newton(residual, combine_sides(s[0], s[1]).phi, 1e-4, 1e-14);
+  double dG = 0;
+  converged = true;
+  residual(roll.x, dG);
+  converged = converged && roll.converged;
   Eigen::Matrix2d Fy;
-  // F_i(v) = y_i + r Phi(y_i) - r phi(v) - u_i = 0 for the free sides; Newton (F_y is close to the identity).
-  for (int it = 0; it < 100; ++it) {
-    at(y[0], psi, s[0]);
-    at(y[1], psi, s[1]);
-    c = combine_sides(s[0], s[1], a);
-    Eigen::Vector2d F;
-    for (int i = 0; i < 2; ++i) {
-      F(i) = y[i] + r * s[i].phi - r * c.phi - u[i];
-      for (int j = 0; j < 2; ++j) Fy(i, j) = (i == j ? 1 + r * s[i].phi_y : 0.0) - r * c.phi_q[j];
-    }
-    if (fixed_side >= 0) {
-      F(fixed_side) = 0;
-      Fy.row(fixed_side) = Eigen::RowVector2d::Unit(fixed_side);
-    }
-    // Newton; across a contact jump (a kink of Phi, or a step of the table's yaw terms) it can cycle, so after a
-    // few steps it goes on with the plain fixed point y_i = u_i + r (phi - Phi_i). That is no contraction where a
-    // sample is on a flange branch (r0 dPhi/dy up to ~5); without convergence after 100 steps the last iterate is
-    // used (docs/model.md §9, open items).
-    const Eigen::Vector2d d = it < 6 ? Eigen::Vector2d(Fy.partialPivLu().solve(F)) : F;
-    y[0] -= d(0);
-    y[1] -= d(1);
-    if (d.cwiseAbs().maxCoeff() < 1e-14) break;
-  }
-  at(y[0], psi, s[0]);
-  at(y[1], psi, s[1]);
-  c = combine_sides(s[0], s[1], a);
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j) Fy(i, j) = (i == j ? 1 + r * s[i].phi_y : 0.0) - r * c.phi_q[j];
 
@@ -143,10 +187,42 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
     }
   };
   out = c;
+  out.converged = converged;
   compose(c.z_q, c.z_qq, out.z_q, out.z_qq);
   compose(c.phi_q, c.phi_qq, out.phi_q, out.phi_qq);
   out.sample_y[0] = y[0];
   out.sample_y[1] = y[1];
+}
+
+void GeometrySource::side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& g) const {
+  const std::vector<double>& J = jumps(1 - i);
+  // The other wheel's branch (lo, hi) at y_other; at a jump itself the outer one, as at() takes it.
+  const auto above = y_other < 0 ? std::lower_bound(J.begin(), J.end(), y_other)
+                                 : std::upper_bound(J.begin(), J.end(), y_other);
+  const double lo = above == J.begin() ? -HUGE_VAL : *(above - 1), hi = above == J.end() ? HUGE_VAL : *above;
+  if (y > lo && y < hi) {
+    at(y, psi, g);
+    return;
+  }
+  constexpr double inside = 1e-10;  // [m] off the jump, on the branch of y_other
+  const double b = y <= lo ? lo + inside : hi - inside, d = y - b;
+  at(b, psi, g);
+  // In y to second order; the yaw partials to first order (their y-derivatives beyond z_ypsi are not known).
+  g.z += (g.z_y + 0.5 * g.z_yy * d) * d;
+  g.z_y += g.z_yy * d;
+  g.z_psi += g.z_ypsi * d;
+  g.phi += (g.phi_y + 0.5 * g.phi_yy * d) * d;
+  g.phi_y += g.phi_yy * d;
+  g.phi_psi += g.phi_ypsi * d;
+  WheelContact& w = g.wheel[i];
+  w.r += w.r_y * d;
+  w.delta += w.delta_y * d;
+  w.axial += w.axial_y * d;
+}
+
+const std::vector<double>& GeometrySource::jumps(int) const {
+  static const std::vector<double> none;
+  return none;
 }
 
 double GeometrySource::centred_half_spacing() const {

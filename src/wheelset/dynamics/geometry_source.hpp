@@ -13,6 +13,9 @@ struct WheelContact {
   double r = 0;       ///< rolling radius [m]
   double delta = 0;   ///< contact angle relative to the axle [rad]; > 0: normal force on the wheel points to the track centre
   double axial = 0;   ///< axial distance of the contact circle from the wheelset centre [m], > 0
+  double axial_y = 0; ///< d(axial)/dy along the rigid constraint [-]
+  double r_y = 0;     ///< dr/dy along the rigid constraint [-]
+  double delta_y = 0; ///< d(delta)/dy along the rigid constraint [rad/m]
   double ka = 0;      ///< Hertz semi-axis in the rolling direction per N^(1/3): a = ka N^(1/3) [m N^(-1/3)]
   double kb = 0;      ///< Hertz lateral semi-axis per N^(1/3) [m N^(-1/3)]
   bool flange = false;  ///< the contact is on the flange (friction mu_flange applies)
@@ -34,18 +37,23 @@ struct RelativeConstraint {
   double z_qq[3][3] = {}, phi_qq[3][3] = {};
   WheelContact wheel[2];
   double sample_y[2] = {0, 0};  ///< where on the rigid constraint each wheel's contact was taken [m] (rigid: y)
+  bool converged = true;        ///< the solve for sample_y converged (at_relative)
 };
 
 /// The rigid constraint in relative coordinates at u_L = u_R = y: each y-derivative split equally between u_L and
 /// u_R, so that the sums over u_L, u_R (the only combinations rigid rails see) are the y-derivatives.
 RelativeConstraint split(const ConstraintGeometry& g);
 
-/// z, phi as functions of v = (y_L, y_R, psi) from the rigid constraint sampled at y_L (`left`) and y_R (`right`):
-/// each wheel's axle-point height h_L = z + r0 + a phi, h_R = z + r0 - a phi (a: `half_spacing`) taken from its own
-/// sample, then z = (h_L + h_R)/2 - r0, phi = (h_L - h_R)/(2a):
-///     z = (Z_L + Z_R)/2 + a (Phi_L - Phi_R)/2,   phi = (Z_L - Z_R)/(2a) + (Phi_L + Phi_R)/2.
-/// The derivatives in the result are with respect to v; wheel i's contact is that of its own sample.
-RelativeConstraint combine_sides(const ConstraintGeometry& left, const ConstraintGeometry& right, double half_spacing);
+/// z, phi as functions of v = (y_L, y_R, psi) from the rigid constraint sampled at y_L (`left`) and y_R (`right`).
+/// Each wheel's contact height, to first order in roll, is taken from its own sample with that sample's axial
+/// distance a_i of the wheel's contact: h_L = Z_L + a_L Phi_L, h_R = Z_R - a_R Phi_R; then
+///     z = (a_R h_L + a_L h_R)/(a_L + a_R),   phi = (h_L - h_R)/(a_L + a_R).
+/// With a_i the sample's own, h_i holds nothing of the other wheel to first order in roll (with a fixed a it held a
+/// share (a_i - a)/(2a) of the other wheel's height, ruinous beyond the other wheel's flange jump). Exact at
+/// y_L = y_R for any a_i. The derivatives, with respect to v, are exact for a_i(y_i) with a_i'' = 0 (the table's
+/// curvature of a is left out; it enters only off the diagonal, times Phi_L - Phi_R); wheel i's contact is that
+/// of its own sample.
+RelativeConstraint combine_sides(const ConstraintGeometry& left, const ConstraintGeometry& right);
 
 /// Limits of the geometry that end or change the motion (events of the time integration).
 struct GeometryLimits {
@@ -71,12 +79,23 @@ class GeometrySource {
   /// rigid constraint at y_i, where y_i is u_i shifted by the difference between the actual roll and the rigid
   /// roll at y_i (rolling moves a contact laterally by r0 phi): y_i + r0 Phi(y_i) = u_i + r0 phi, and z, phi
   /// follow from combine_sides. Exact for u_L = u_R (then y_i = y), derivatives exact by implicit
-  /// differentiation. `fixed_side` >= 0 holds that side's sample at `fixed_y` (two-point contact at a jump).
+  /// differentiation. A sample beyond a jump of the other wheel (out of the branch on which the other wheel's own
+  /// sample lies) continues the rigid constraint by its second-order Taylor expansion from that jump (side_sample).
+  /// `fixed_side` >= 0 holds that side's sample at `fixed_y` (two-point contact at a jump).
   virtual void at_relative(double u_left, double u_right, double psi, RelativeConstraint& out, int fixed_side = -1,
                            double fixed_y = 0) const;
+  /// Every contact jump of wheel `side` (0 left, 1 right) on the rigid constraint, ascending [m]: its flange onset
+  /// and its other jumps. None by default. at_relative keeps a wheel's sample on the other wheel's branch.
+  virtual const std::vector<double>& jumps(int side) const;
   /// Half the lateral distance of the centred contacts [m] (the default evaluates at(0, 0)).
   virtual double centred_half_spacing() const;
   virtual GeometryLimits limits() const = 0;
+  /// The rigid constraint as wheel i sees it at y while the other wheel's sample is at y_other: at(y, psi) where y
+  /// and y_other lie between the same two jumps of the other wheel, else the Taylor expansion of at() from the
+  /// jump between them (taken on y_other's side), with wheel i's contact data continued linearly. Near that jump
+  /// the rigid constraint holds the other wheel on the wrong branch: its kinks (and, with yaw, steps of the yaw
+  /// terms) are not wheel i's.
+  void side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& out) const;
   /// Nominal rolling radius r0 [m] (the centred rolling radius).
   virtual double nominal_radius() const = 0;
 };

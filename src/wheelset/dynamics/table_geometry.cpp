@@ -1,5 +1,6 @@
 #include "wheelset/dynamics/table_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "wheelset/core/error.hpp"
@@ -38,6 +39,10 @@ TableGeometry::TableGeometry(std::shared_ptr<const geometry::ContactTable> table
   limits_.climb_right = or_default(R.climb_limit_y, table_->y_min());
   limits_.max_flange_angle_left = or_default(L.max_contact_angle, 0.0);
   limits_.max_flange_angle_right = or_default(R.max_contact_angle, 0.0);
+  for (int side = 0; side < 2; ++side) {
+    jumps_[side] = ev.side[static_cast<std::size_t>(side)].jump_y;
+    std::sort(jumps_[side].begin(), jumps_[side].end());
+  }
   const geometry::TableSample c = table_->at(0.0);
   half_spacing_ = 0.5 * (c.wheel[0].contact[0].a + c.wheel[1].contact[0].a);
 }
@@ -62,6 +67,9 @@ void TableGeometry::at(double y, double psi, ConstraintGeometry& g) const {
     w.r = c.r;
     w.delta = c.delta;
     w.axial = c.a;
+    w.axial_y = c.da_dy;
+    w.r_y = c.dr_dy;
+    w.delta_y = c.ddelta_dy;
     w.flange = c.zone == geometry::Zone::flange;
     const double A = std::max(c.A, 1e-6), B = std::max(c.B, 1e-3 * A);
     const contact::HertzCoefficients k = hertz_.at(std::max(A, B) / std::min(A, B));

@@ -21,6 +21,7 @@ class TableGeometry final : public GeometrySource {
   GeometryLimits limits() const override { return limits_; }
   double centred_half_spacing() const override { return half_spacing_; }
   double nominal_radius() const override { return table_->info().r0; }
+  const std::vector<double>& jumps(int side) const override { return jumps_[side]; }
   const geometry::ContactTable& table() const { return *table_; }
 
  private:
@@ -29,6 +30,7 @@ class TableGeometry final : public GeometrySource {
   double E_star_ = 0;
   GeometryLimits limits_;
   double half_spacing_ = 0;
+  std::vector<double> jumps_[2];  // ascending
 };
 
 }  // namespace wheelset::dynamics

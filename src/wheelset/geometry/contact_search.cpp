@@ -837,6 +837,19 @@ Walk walk(Searcher& S, const Solution& start, int dir, double y_end) {
   Walk w;
   w.branches.emplace_back();
   w.branches.back().push_back(S.record(start));
+  // A point closer than min_gap to the branch's last one would make an interval that short: the Hermite second
+  // derivatives there, and the spline of the yaw terms around it, are round-off over its length squared. A jump
+  // found just past a grid point (the jump end) replaces that grid point; a grid point just past a branch's
+  // first point (a jump start) is left out.
+  const double min_gap = 1e-3 * o.step;
+  auto push = [&](const Solution& s, bool jump_end) {
+    std::vector<TablePoint>& b = w.branches.back();
+    if (std::abs(s.y - b.back().y) < min_gap) {
+      if (!jump_end) return;
+      if (b.size() > 1) b.pop_back();
+    }
+    b.push_back(S.record(s));
+  };
   Solution prev = start;
   const Side flange_side = dir > 0 ? Side::left : Side::right;
   long k = 1;
@@ -923,7 +936,7 @@ Walk walk(Searcher& S, const Solution& start, int dir, double y_end) {
       for (Side s : kSides)
         if (std::abs(left.active[index(s)].Y - right.active[index(s)].Y) > o.jump_separation) real = true;
       if (!real) {
-        w.branches.back().push_back(S.record(sol));
+        push(sol, false);
         prev = sol;
         if (last) {
           w.end_reason = "end of the requested range";
@@ -943,7 +956,7 @@ Walk walk(Searcher& S, const Solution& start, int dir, double y_end) {
           w.jumps.emplace_back(s, ys);
         }
       }
-      w.branches.back().push_back(S.record(left));
+      push(left, true);
       w.branches.emplace_back();
       w.branches.back().push_back(S.record(right));
       prev = right;
@@ -967,13 +980,13 @@ Walk walk(Searcher& S, const Solution& start, int dir, double y_end) {
         }
       }
       const Solution sc = S.solve_follow(sa, 0.5 * (a + b));
-      if (sc.ok) w.branches.back().push_back(S.record(sc));
+      if (sc.ok) push(sc, true);
       w.climb_y = sc.ok ? sc.y : sa.y;
       w.climb_side = flange_side;
       w.end_reason = fmt::format("climb limit: the {} contact reaches the flange crown", to_string(flange_side));
       break;
     }
-    w.branches.back().push_back(S.record(sol));
+    push(sol, false);
     prev = sol;
     if (last) {
       w.end_reason = "end of the requested range";
