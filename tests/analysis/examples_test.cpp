@@ -1,0 +1,46 @@
+// The example cases (cases/examples/) run, and the curving one cross-checks two methods: a suspended wheelset that
+// has settled on a constant curve in the time domain is where the steady-state solver needs no external force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "wheelset/analysis/steady_state.hpp"
+#include "wheelset/io/case_file.hpp"
+#include "wheelset/solve/simulate.hpp"
+
+namespace wheelset::analysis {
+namespace {
+
+TEST(Examples, ASuspendedWheelsetSettledInACurveNeedsNoForceInTheSteadyState) {
+  // 10 m tangent, 50 m transition, then R = 800 m with 100 mm cant, at 25 m/s; the curve starts at t = 2.4 s.
+  const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/examples/suspended_curve.toml");
+  const dynamics::WheelsetModel m(c.model, c.geometry, c.track);
+  solve::Sample last;
+  const solve::SimulationResult r =
+      solve::simulate(m, c.initial, c.simulation, [&](const solve::Sample& s) { last = s; });
+  ASSERT_EQ(r.termination, solve::Termination::end_time) << r.message;
+  const double y = last.x[dynamics::kY], psi = last.x[dynamics::kPsi];
+  EXPECT_GT(y, 1e-3);  // outwards (to the left, the outer rail) under the 19 mm cant deficiency; measured 1.80 mm
+  EXPECT_LT(std::abs(last.x[dynamics::kYd]), 1e-6);
+  // With the suspension in the model, the steady state at the settled (y, psi) needs no external lateral force or
+  // yaw moment (measured: 1e-4 N and 1e-4 N m), and has the same normal forces and spin.
+  const SteadyState s = steady_state(m, {y, psi, c.model.speed * last.t});
+  ASSERT_TRUE(s.converged) << s.message;
+  const double W = m.axle_load();
+  EXPECT_NEAR(s.required_lateral_force, 0.0, 1e-5 * W);
+  EXPECT_NEAR(s.required_yaw_moment, 0.0, 1e-5 * W * 1.0);
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(s.e.contact[k].N, last.e.contact[k].N, 1e-6 * W) << k;
+  EXPECT_NEAR(s.beta, last.x[dynamics::kBeta], 1e-6);
+}
+
+TEST(Examples, TheFlexibleRailExampleReachesItsEnd) {
+  const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/examples/flexible_rails.toml",
+                                   {"simulation.end_time=0.5"});
+  ASSERT_TRUE(c.model.rails.flexible);
+  const dynamics::WheelsetModel m(c.model, c.geometry, c.track);
+  const solve::SimulationResult r = solve::simulate(m, c.initial, c.simulation, [](const solve::Sample&) {});
+  EXPECT_EQ(r.termination, solve::Termination::end_time) << r.message;
+}
+
+}  // namespace
+}  // namespace wheelset::analysis
