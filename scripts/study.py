@@ -166,6 +166,31 @@ def main():
     fig.suptitle(f"110 m/s, 292,410 N per wheel: {r['run_110']['termination']}")
     s.save(fig, "run_110", "Lateral displacement, normal forces and spin rate at 110 m/s (wheel loads 292,410 N).")
 
+    # 4b. The paper's derailment predictions and the flange strike without impulse (docs/model.md §10): one contact
+    # per wheel, and the contact crosses the tread -> flange kink with y' and psi' unchanged.
+    no_impulse = ["--set", "contact.two_point=false", "--set", "contact.jump_impact=false"]
+    noimp = {}
+    for v, case in ((30, cg), (35, cg), (110, wl)):
+        d_ = os.path.join(a.out, f"no_impulse_{v}")
+        speed = ["--set", f"simulation.speed={v}"] if case == cg else []
+        r[f"no_impulse_{v}"] = s.tool(f"run at {v} m/s, flange strike without impulse",
+                                      ["run", case, "--out", d_] + speed + no_impulse + s.end_time(4.0 if case == cg else 2.0))
+        noimp[v], _ = read_csv(os.path.join(d_, "timeseries.csv"))
+    fig, axs = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for v in (30, 35):
+        axs[0].plot(runs[v]["t"], [1e3 * y for y in runs[v]["y"]], label=f"{v} m/s, plastic strike + two-point contact")
+        axs[0].plot(noimp[v]["t"], [1e3 * y for y in noimp[v]["y"]], "--",
+                    label=f"{v} m/s, no impulse: {r[f'no_impulse_{v}']['termination']}")
+        nl, nr = wheel_normal_forces(noimp[v])
+        axs[1].plot(noimp[v]["t"], [min(a_, b_) / 1e3 for a_, b_ in zip(nl, nr)], label=f"{v} m/s, no impulse")
+    axs[0].set_ylabel("lateral displacement y [mm]"); axs[0].legend(fontsize=7)
+    axs[1].set_ylabel("smaller wheel normal force [kN]"); axs[1].set_xlabel("time [s]"); axs[1].legend(fontsize=7)
+    for ax in axs:
+        ax.grid(alpha=0.3)
+    s.save(fig, "no_impulse_30_35", "Lateral displacement at 30 and 35 m/s with the flange strike as a plastic impact into "
+           "two-point contact (solid) and crossing the tread-to-flange kink without impulse (dashed), and the smaller "
+           "wheel normal force of the latter.")
+
     # 5. Steady-state steering on tangent and curved track (the paper's Figures 10 and 11).
     yaw_grid = "-0.01:0.01:5" if s.quick else "-0.01:0.01:21"
     grid = ["--y-grid", "-0.012:0.012:7" if s.quick else "-0.012:0.012:13", "--yaw-grid", yaw_grid, "--radii", "0,500"]
@@ -266,6 +291,19 @@ def write_report(s, r):
         lines.append(f"| {v} m/s | {j['termination']} | {j['termination_time']:.4f} | {1e3 * j['max_abs_y']:.3f} | "
                      f"{j['max_LV']['left']:.3f} | {j['max_LV']['right']:.3f} | {j['counts']['steps']} | "
                      f"{j['counts']['rhs_evaluations']} | {j['wall_time']:.3f} |")
+    lines += ["", "## The paper's derailment predictions and the flange strike", "",
+              "The paper reports wheel lift for the cg-loaded wheelset at higher speed and wheel climb for the wheel-loaded "
+              "one at 110 m/s; the runs above, with the flange strike a plastic impact into tread + flange contact, reach "
+              "their end as limit cycles. A model with vertical "
+              "and roll from the contact constraints and no impact law, as the paper's appears to be, crosses the kink of "
+              "z(y), φ(y) at the tread-to-flange jump with y' and ψ' unchanged: the constraint velocities jump and kinetic "
+              "energy is created. With that treatment (`contact.two_point=false`, `contact.jump_impact=false`; a reading of "
+              "the paper's method, not physics):", "",
+              "| run | termination | time [s] | energy gained at strikes [J] | max L/V left | max L/V right |", "|---|---|---|---|---|---|"]
+    for v in (30, 35, 110):
+        j = r[f"no_impulse_{v}"]
+        lines.append(f"| {v} m/s | {j['termination']} | {j['termination_time']:.4f} | {-j['impact_energy']:.1f} | "
+                     f"{j['max_LV']['left']:.3f} | {j['max_LV']['right']:.3f} |")
     lines += ["", "## Figures", ""]
     for stem, cap in s.figures:
         lines += [f"![{cap}]({stem}.png)", "", f"*{cap}* (data: CSV files in this folder)", ""]

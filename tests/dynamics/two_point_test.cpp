@@ -1,4 +1,5 @@
 // Two-point contact on rigid rails (docs/model.md §5.6), on the paper's AAR 1:20 / 136RE geometry.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -109,6 +110,41 @@ TEST(TwoPointContact, OnFlexibleRailsAHuntingWheelsetStrikesBothFlangesAndKeepsI
   // Measured: 41 kN (the axle load is 89 kN) and 0.20, the same as on rigid rails.
   EXPECT_GT(min_N, 0.3 * m.axle_load());
   EXPECT_LT(max_LV, 0.3);
+}
+
+// Frictionless, a flange strike at 0.05 m/s at 10 m/s: the mechanical energy changes only at the strikes, by the
+// amount each strike reports (impact_energy), whether the strike is plastic or has no impulse at all.
+solve::SimulationResult frictionless_strike(bool two_point, bool jump_impact, double& E0, double& E1) {
+  const io::Case c = io::read_case(
+      WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml",
+      {"contact.mu_tread=0", "contact.mu_flange=0", "simulation.speed=10", "initial.y=0.007", "initial.yd=0.05",
+       "simulation.end_time=2", fmt::format("contact.two_point={}", two_point),
+       fmt::format("contact.jump_impact={}", jump_impact)});
+  const WheelsetModel m(c.model, c.geometry, c.track);
+  bool first = true;
+  return solve::simulate(m, c.initial, c.simulation, [&](const solve::Sample& s) {
+    if (first) E0 = s.e.energy;
+    first = false;
+    E1 = s.e.energy;
+  });
+}
+
+TEST(ContactJumps, FrictionlessStrikesChangeTheEnergyByWhatTheyReport) {
+  for (const bool two_point : {true, false}) {
+    double E0 = 0, E1 = 0;
+    const auto r = frictionless_strike(two_point, true, E0, E1);
+    ASSERT_EQ(r.termination, solve::Termination::end_time) << r.message;
+    EXPECT_GT(r.impact_energy, 0.1);  // measured 2.1 J: nearly all of the lateral kinetic energy (2.2 J)
+    EXPECT_NEAR(E1 - E0, -r.impact_energy, 1e-3 * r.impact_energy) << "two_point " << two_point;
+  }
+  // Without impulse the strike keeps y' and psi': the constraint velocities jump with the kink of z(y), phi(y) (z_y
+  // from 0 to 8 at the flange) and the wheelset gains about 120 times its lateral kinetic energy (measured 257 J);
+  // the flanging wheel is thrown off its rail (wheel lift).
+  double E0 = 0, E1 = 0;
+  const auto r = frictionless_strike(false, false, E0, E1);
+  EXPECT_EQ(r.termination, solve::Termination::wheel_lift) << r.message;
+  EXPECT_LT(r.impact_energy, -10.0);
+  EXPECT_NEAR(E1 - E0, -r.impact_energy, 1e-3 * std::abs(r.impact_energy));
 }
 
 TEST(ContactJumps, S1002OnUic60CrossesItsTreadJumpsWithPlasticImpacts) {

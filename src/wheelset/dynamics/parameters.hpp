@@ -24,6 +24,12 @@ struct ContactModel {
   bool two_point = true;        ///< rigid rails: tread and flange may carry a wheel together at its contact jump;
                                 ///< false (the paper's dynamic cases): one contact per wheel, a flange strike rides
                                 ///< up the flange branch (plastic impact) and a descent lands on the tread
+  /// Without two-point contact, how a wheel's contact crosses a jump of the single-contact geometry (a kink of
+  /// z(y), phi(y)): true, a plastic impact onto the new contact (docs/model.md §5.6); false, no impulse: y' and psi'
+  /// go on unchanged and the constraint velocities z', phi' jump with the kink (kinetic energy is not conserved;
+  /// the change is reported). False is a reading of how a model with vertical and roll from the constraints but no
+  /// impact law, like the paper's, treats a flange strike.
+  bool jump_impact = true;
   bool spin_moment = true;      ///< include the spin moment Mz of each contact in the yaw/roll moments
   bool spin_creep = true;       ///< pass the spin creepage to the creep law (false: spin creepage treated as 0)
   bool frozen_coefficients = false;  ///< creep coefficients and ellipse from the static load W/2 on each wheel

@@ -175,10 +175,32 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
   auto place = [&](int k, double side) {
     place_at(k, k == 0 ? lim.flange_onset_left : lim.flange_onset_right, side);
   };
+  auto lim_jump = [&](int k) { return k == 0 ? lim.flange_onset_left : lim.flange_onset_right; };
+  // Wheel k moving outwards relative to its rail (towards its flange).
+  auto outward = [&](int k) {
+    const double s = k == 0 ? 1.0 : -1.0;
+    const double yrd = model.config().rails.flexible ? x[k == 0 ? dynamics::kRailLd : dynamics::kRailRd] : 0.0;
+    return s * (x[dynamics::kYd] - yrd) > 0;
+  };
+  // Crossing a jump without impulse: the contact moves to the side it is heading for, the velocities stay; the
+  // kinetic energy changes with the constraint velocities (counted in impact_energy, negative when gained).
+  auto cross_without_impulse = [&](int k, double yj) {
+    Evaluation before, after;
+    place_at(k, yj, outward(k) ? -1.0 : +1.0);
+    const bool ok_before = ode.eval(0, x.data(), dx.data(), before);
+    place_at(k, yj, outward(k) ? +1.0 : -1.0);
+    const bool ok_after = ode.eval(0, x.data(), dx.data(), after);
+    if (ok_before && ok_after) res.impact_energy += before.energy - after.energy;
+  };
   // The contact of wheel k jumps (tread <-> flange): plastic impact, then two-point contact if it holds.
   Evaluation probe;
   auto jump = [&](int k, double t) {
     const char* wheel = k == 0 ? "left" : "right";
+    if (!model.config().contact.jump_impact) {  // (the caller records flange_contact_begin)
+      if (!outward(k)) res.events.push_back({t, "flange_contact_end", wheel});
+      cross_without_impulse(k, lim_jump(k));
+      return;
+    }
     place(k, 0.0);
     const dynamics::WheelsetModel::JumpImpact imp = model.jump_impact(k, x.data());
     res.impact_energy += imp.energy_lost;
@@ -259,10 +281,14 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
             const bool near_jump = fired(w) != 0 && std::abs(model.contact_position(w, x.data()) - yj) < 1e-6;
             if (fired(i_event++) == 0 && !near_jump) continue;
             jumped = true;
+            ++res.tread_jumps;
+            if (!model.config().contact.jump_impact) {
+              cross_without_impulse(w, yj);
+              continue;
+            }
             place_at(w, yj, 0.0);
             const dynamics::WheelsetModel::JumpImpact imp = model.jump_impact(w, x.data(), yj, false);
             res.impact_energy += imp.energy_lost;
-            ++res.tread_jumps;
             place_at(w, yj, imp.result == dynamics::WheelsetModel::JumpImpact::Result::flange ? +1.0 : -1.0);
           }
         if (!jumped) {
