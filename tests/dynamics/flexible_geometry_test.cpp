@@ -36,18 +36,20 @@ TEST(CombineSides, UnequalDisplacementsMatchTheExactConstraint) {
     RelativeConstraint exact, approx;
     cone.at_relative(uL, uR, psi, exact);
     cone.GeometrySource::at_relative(uL, uR, psi, approx);
-    // The per-side construction keeps the first-order roll coupling (the contact shift r0 phi) but not the
-    // second-order one, so z, phi and their gradients agree to a few 0.1 % (measured: z 0.03-0.13 %, z_q 0.13-0.27 %,
-    // phi_q 0.3-0.8 %). The split of the Hessian between u_L and u_R is not reproduced (the exact cone has
-    // z_LL = z_LR = z_RR, the construction z_LR ~ 0), only its rigid sum z_yy.
-    EXPECT_NEAR(approx.z, exact.z, 2e-3 * std::abs(exact.z));
-    EXPECT_NEAR(approx.phi, exact.phi, 2e-3 * std::abs(exact.phi));
+    // The per-side construction is first order in the roll coupling; with each sample's own contact distance a_i
+    // it agrees closely (measured: z 2e-5, phi 4e-5, z_q 3e-5, phi_q 2.3e-4, the rigid sum of the Hessian 5e-5; with a
+    // fixed a these were 0.13 %, 0.27 % and 0.8 %, and the split of the Hessian between u_L and u_R was lost). The
+    // split is now reproduced to 1.3 % (the exact cone has z_LL ~ z_LR ~ z_RR).
+    EXPECT_NEAR(approx.z, exact.z, 1e-4 * std::abs(exact.z));
+    EXPECT_NEAR(approx.phi, exact.phi, 1e-4 * std::abs(exact.phi));
     for (int i = 0; i < 2; ++i) {
-      EXPECT_NEAR(approx.z_q[i], exact.z_q[i], 5e-3 * std::abs(exact.z_q[i])) << i;
-      EXPECT_NEAR(approx.phi_q[i], exact.phi_q[i], 1e-2 * std::abs(exact.phi_q[i])) << i;
+      EXPECT_NEAR(approx.z_q[i], exact.z_q[i], 1e-4 * std::abs(exact.z_q[i])) << i;
+      EXPECT_NEAR(approx.phi_q[i], exact.phi_q[i], 5e-4 * std::abs(exact.phi_q[i])) << i;
     }
     auto rigid_sum = [](const double h[3][3]) { return h[0][0] + 2 * h[0][1] + h[1][1]; };
-    EXPECT_NEAR(rigid_sum(approx.z_qq), rigid_sum(exact.z_qq), 1e-2 * rigid_sum(exact.z_qq));
+    EXPECT_NEAR(rigid_sum(approx.z_qq), rigid_sum(exact.z_qq), 2e-4 * rigid_sum(exact.z_qq));
+    for (int i = 0; i < 2; ++i)
+      for (int j = i; j < 2; ++j) EXPECT_NEAR(approx.z_qq[i][j], exact.z_qq[i][j], 2e-2 * exact.z_qq[i][j]) << i << j;
     // The rolling shift moves each side's sample off u_i.
     EXPECT_GT(std::abs(approx.sample_y[0] - uL), 1e-7);
   }

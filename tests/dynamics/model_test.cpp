@@ -191,11 +191,11 @@ TEST(WheelsetModel, FrictionlessWheelsetOnFlexibleRailsConservesEnergy) {
 
 TEST(WheelsetModel, FlexibleRailsFromTheRigidConstraintNearlyConserveEnergy) {
   // What a contact table gives: the per-side construction from the rigid constraint (combine_sides with the
-  // rolling shift). Its gradients are off by a few 0.1 % (tests/dynamics/flexible_geometry_test.cpp), so the
-  // normal forces do a little work: measured 1.6e-3 of the kinetic swing (in an earlier run from y0 = 5 mm:
-  // 2.3e-3; without the rolling shift 0.19; option (a) of spec §2.3, both rails displaced together, 6).
-  // Bound: 1e-2.
-  EXPECT_LT(flexible_energy_drift(std::make_shared<RigidOnly>(cone())), 1e-2);
+  // rolling shift). Its gradients are off by up to 2e-4 (tests/dynamics/flexible_geometry_test.cpp), so the
+  // normal forces do a little work: measured 2.0e-5 of the kinetic swing (with a fixed contact distance a instead
+  // of each sample's a_i 1.6e-3; without the rolling shift 0.19; option (a) of spec §2.3, both rails displaced
+  // together, 6). Bound: 1e-4.
+  EXPECT_LT(flexible_energy_drift(std::make_shared<RigidOnly>(cone())), 1e-4);
 }
 
 // The cone with declared contact jumps at +-1 mm where the geometry has none: the crossings are events with a
