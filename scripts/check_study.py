@@ -13,7 +13,7 @@ def main(folder):
             "steady_two_point_right.csv", "stability/eigenvalues.csv",
             "stability/stability.json", "limit_cycles/limit_cycles.json", "limit_cycles/limit_cycles.csv"]
     for v in (30, 35, 110):
-        need += [f"run_{v}/timeseries.csv", f"run_{v}/summary.json"]
+        need += [f"run_{v}/timeseries.csv", f"run_{v}/summary.json", f"no_impulse_{v}/summary.json"]
     md = open(os.path.join(folder, "report.md")).read()
     for stem in re.findall(r"!\[[^\]]*\]\(([^)]+)\.png\)", md):
         need += [f"{stem}.png", f"{stem}.svg"]
@@ -29,6 +29,12 @@ def main(folder):
         row = f"| {v} m/s | {s['termination']} | {s['termination_time']:.4f} | {1e3 * s['max_abs_y']:.3f} |"
         if row not in md:
             errors.append(f"report row for {v} m/s does not match summary.json: {row}")
+    for v in (30, 35, 110):
+        s = json.load(open(os.path.join(folder, f"no_impulse_{v}", "summary.json")))
+        row = (f"| {v} m/s | {s['termination']} | {s['termination_time']:.4f} | {0.0 - s['impact_energy']:.1f} | "
+               f"{s['max_LV']['left']:.3f} | {s['max_LV']['right']:.3f} |")
+        if row not in md:
+            errors.append(f"report row for {v} m/s without impulse does not match its summary.json: {row}")
     for e in json.load(open(os.path.join(folder, "limit_cycles", "limit_cycles.json"))):
         row = f"| {e['speed']:g} | {e['outcome']} | {1e3 * e['amplitude']:.3f} | {e['frequency']:.3f} |"
         if row not in md:

@@ -276,6 +276,10 @@ def write_report(s, r):
         j = r[f"run_{v}"]
         lines.append(f"- **Run at {v} m/s**: {j['termination']} at t = {j['termination_time']:.3f} s; max |y| = "
                      f"{1e3 * j['max_abs_y']:.2f} mm, max L/V left/right = {j['max_LV']['left']:.3f}/{j['max_LV']['right']:.3f}.")
+    n30 = r["no_impulse_30"]
+    lines.append(f"- **Flange strike without impulse** (the paper's apparent treatment, not physics): at 30 m/s "
+                 f"{n30['termination']} at t = {n30['termination_time']:.3f} s, {0.0 - n30['impact_energy']:.0f} J created "
+                 f"at the strikes (see below).")
     g = r["geometry"]
     lines.append(f"- **Contact geometry**: flange-back spacing {1e3 * g['flange_back_spacing']:.2f} mm for the 8 mm "
                  f"clearance; flange contact at ±{1e3 * g['flange_contact_y']['left']:.3f} mm; maximum flange angle "
@@ -302,7 +306,7 @@ def write_report(s, r):
               "| run | termination | time [s] | energy gained at strikes [J] | max L/V left | max L/V right |", "|---|---|---|---|---|---|"]
     for v in (30, 35, 110):
         j = r[f"no_impulse_{v}"]
-        lines.append(f"| {v} m/s | {j['termination']} | {j['termination_time']:.4f} | {-j['impact_energy']:.1f} | "
+        lines.append(f"| {v} m/s | {j['termination']} | {j['termination_time']:.4f} | {0.0 - j['impact_energy']:.1f} | "
                      f"{j['max_LV']['left']:.3f} | {j['max_LV']['right']:.3f} |")
     lines += ["", "## Figures", ""]
     for stem, cap in s.figures:
