@@ -19,6 +19,12 @@ void BM_Hertz(benchmark::State& state) {
 }
 BENCHMARK(BM_Hertz);
 
+// The Hertz coefficient table every rigid-rail geometry builds (4096 exact inversions).
+void BM_HertzCoefficientTable(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(HertzCoefficientTable());
+}
+BENCHMARK(BM_HertzCoefficientTable)->Unit(benchmark::kMillisecond);
+
 void BM_KalkerCoefficients(benchmark::State& state) {
   double g = 0.73;
   for (auto _ : state) {

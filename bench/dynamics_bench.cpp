@@ -32,8 +32,9 @@ void BM_ModelEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_ModelEvaluation);
 
-// 10 s of the free wheelset at 30 m/s (single-threaded); counters: RHS evaluations per simulated second and the
-// real-time factor (simulated / wall seconds).
+// 10 s of the free wheelset at 30 m/s (single-threaded); counters: RHS evaluations per simulated second (as ARKODE
+// counts them, including those the model's cache answers), model evaluations per simulated second (right-hand
+// sides, events and outputs actually computed) and the real-time factor (simulated / wall seconds).
 void BM_Simulate10s(benchmark::State& state, bool two_point) {
   const io::Case& c = paper_case();
   dynamics::ModelConfig cfg = c.model;
@@ -48,6 +49,7 @@ void BM_Simulate10s(benchmark::State& state, bool two_point) {
     benchmark::DoNotOptimize(r);
   }
   state.counters["rhs_per_sim_s"] = static_cast<double>(r.counts.rhs_evaluations) / r.t_end;
+  state.counters["evals_per_sim_s"] = static_cast<double>(r.evaluations) / r.t_end;
   state.counters["sim_s"] = r.t_end;
   state.counters["realtime_factor"] =
       benchmark::Counter(r.t_end * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

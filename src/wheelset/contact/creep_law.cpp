@@ -41,12 +41,12 @@ CreepForce KalkerLinear::evaluate(const Creepage& s, const ContactInput& c) cons
 CreepForce ModifiedVermeulenJohnson::evaluate(const Creepage& s, const ContactInput& c) const {
   if (c.N <= 0) return {};
   const CreepForce lin = linear_forces(s, c);
-  const double F_lin = std::hypot(lin.Fx, lin.Fy);
+  const double F_lin = std::sqrt(lin.Fx * lin.Fx + lin.Fy * lin.Fy);  // forces far from overflow: no hypot needed
   const double limit = c.mu * c.N;
   if (F_lin <= 1e-300 * limit) return lin;  // epsilon -> 1 as F_lin -> 0
   const double u = F_lin / limit;
-  const double F_sat = u < 3.0 ? limit * (u - u * u / 3.0 + u * u * u / 27.0) : limit;
-  const double eps = F_sat / F_lin;
+  // eps = F_sat / F_lin with F_sat = limit (u - u^2/3 + u^3/27) = F_lin (1 - u/3 + u^2/27) for u < 3.
+  const double eps = u < 3.0 ? 1.0 + u * (u * (1.0 / 27.0) - 1.0 / 3.0) : limit / F_lin;
   return {eps * lin.Fx, eps * lin.Fy, eps * lin.Mz};
 }
 

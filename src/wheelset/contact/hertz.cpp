@@ -8,21 +8,52 @@
 #include <numbers>
 
 #include "wheelset/core/error.hpp"
+#include "wheelset/core/roots.hpp"
 
 namespace wheelset::contact {
 namespace {
 
 constexpr double pi = std::numbers::pi;
 
-// B/A as a function of the minor/major axis ratio k' = sqrt(1 - e^2) (Johnson eq. 4.39).
-// Below e = 1e-3 the difference K - E cancels; use the series B/A = 1 + 3/4 e^2 + O(e^4).
-double curvature_ratio_of(double kprime) {
-  const double e2 = 1.0 - kprime * kprime;
-  if (e2 < 1e-6) return 1.0 + 0.75 * e2;
-  const double e = std::sqrt(e2);
-  const double K = std::comp_ellint_1(e);
-  const double E = std::comp_ellint_2(e);
-  return (E / (kprime * kprime) - K) / (K - E);
+// The complete elliptic integrals of modulus e for the ellipse of axis ratio k' = minor/major = exp(s) (s <= 0,
+// e^2 = 1 - k'^2), from one arithmetic-geometric mean (Abramowitz & Stegun 17.6.1-4): a_0 = 1, b_0 = k', c_0 = e,
+// a_n, b_n the arithmetic and geometric means of a_(n-1), b_(n-1), K = pi / (2 a_N) and E = K (1 - S) with
+// S = sum_n 2^(n-1) c_n^2 = e^2/2 + T. As a_n^2 - b_n^2 = c_n^2, c_n = c_(n-1)^2 / (4 a_n): with e^2 from expm1,
+// no term cancels as e -> 0 (nor K - E = K S). Quadratic convergence: at most 7 means for k' >= 1e-12.
+struct Ellipse {
+  double kprime = 1, e2 = 0;  // k', e^2
+  double T = 0;               // sum over n >= 1 of 2^(n-1) c_n^2
+  double agm = 1;             // a_N: K = pi / (2 a_N)
+  double S() const { return 0.5 * e2 + T; }  // 1 - E/K
+};
+
+Ellipse ellipse_of(double s) {
+  Ellipse el;
+  el.kprime = std::exp(s);
+  el.e2 = -std::expm1(2 * s);
+  double a = 1, b = el.kprime, c2 = el.e2;  // a_0, b_0, c_0^2
+  double weight = 0.5;                      // 2^(n-1)
+  for (int n = 1; n < 40; ++n) {
+    const double an = 0.5 * (a + b);
+    b = std::sqrt(a * b);
+    a = an;
+    c2 = c2 * c2 / (16 * a * a);
+    weight *= 2;
+    el.T += weight * c2;
+    if (c2 < 1e-18 * a * a) break;  // c_n < 1e-9 a_n: the next term (~c_n^4) and a_n's next change are round-off
+  }
+  el.agm = a;
+  return el;
+}
+
+// B/A of the ellipse (Johnson eq. 4.39): (E/k'^2 - K) / (K - E) = (e^2 - S) / (k'^2 S).
+double curvature_ratio(const Ellipse& el) { return (0.5 * el.e2 - el.T) / (el.kprime * el.kprime * el.S()); }
+
+// d ln(B/A) / d ln k' = (K - 2E/k'^2) / (E/k'^2 - K) + E / (K - E) (from dK/de = E/(e k'^2) - K/e and
+// dE/de = (E - K)/e) = (3 S^2 - 2 T - 2 e^2 S) / (S (e^2 - S)), terms of one size as e -> 0 (the limit is -3/2).
+double curvature_ratio_slope(const Ellipse& el) {
+  const double S = el.S();
+  return (3 * S * S - 2 * el.T - 2 * el.e2 * S) / (S * (0.5 * el.e2 - el.T));
 }
 
 }  // namespace
@@ -31,20 +62,23 @@ HertzCoefficients hertz_coefficients(double ratio) {
   WHEELSET_ASSERT(ratio >= 1.0 && std::isfinite(ratio));
   HertzCoefficients c;
   if (ratio == 1.0) return c;
-  // curvature_ratio_of is monotone decreasing in k'; bisect on ln k' in [ln 1e-12, 0].
-  double lo = std::log(1e-12), hi = 0.0;
-  if (curvature_ratio_of(std::exp(lo)) < ratio)
+  // B/A is monotone decreasing in k': solve ln(B/A)(s) = ln(ratio) for s = ln k' in [ln 1e-12, 0) by Newton's
+  // method (safeguarded by bisection), from k' = ratio^(-2/3) (the near-circular limit of Hertz's solution).
+  const double s_min = std::log(1e-12), target = std::log(ratio);
+  if (curvature_ratio(ellipse_of(s_min)) < ratio)
     throw DomainError(fmt::format("Hertz: curvature ratio {} is too large (contact ellipse thinner than 1e-12)", ratio));
-  for (int it = 0; it < 80 && hi - lo > 1e-14; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (curvature_ratio_of(std::exp(mid)) > ratio) lo = mid; else hi = mid;
-  }
-  const double kprime = std::exp(0.5 * (lo + hi));
-  const double e2 = 1.0 - kprime * kprime;
-  c.e = std::sqrt(e2);
-  const double E = std::comp_ellint_2(c.e);
-  c.m = std::cbrt(2.0 * E / (pi * (1.0 - e2)));
-  c.n = c.m * kprime;
+  auto f = [&](double s, double& df) {
+    s = std::clamp(s, s_min, -1e-300);
+    const Ellipse el = ellipse_of(s);
+    df = curvature_ratio_slope(el);
+    return std::log(curvature_ratio(el)) - target;
+  };
+  const core::RootResult root = core::safeguarded_newton(f, std::max(s_min, -2.0 / 3.0 * target), 1.0, 1e-14);
+  WHEELSET_ASSERT(root.converged);
+  const Ellipse el = ellipse_of(std::clamp(root.x, s_min, -1e-300));
+  c.e = std::sqrt(el.e2);
+  c.m = std::cbrt((1 - el.S()) / (el.agm * el.kprime * el.kprime));  // m^3 = 2 E / (pi k'^2), 2 K / pi = 1 / a_N
+  c.n = c.m * el.kprime;
   return c;
 }
 
@@ -59,17 +93,6 @@ HertzCoefficientTable::HertzCoefficientTable(double max_ratio, int points) {
     m_[static_cast<std::size_t>(i)] = c.m;
     n_[static_cast<std::size_t>(i)] = c.n;
   }
-}
-
-HertzCoefficients HertzCoefficientTable::at(double ratio) const {
-  const double t = std::clamp(std::log(std::max(ratio, 1.0)), 0.0, max_ln_) / step_;
-  const auto i = std::min(static_cast<std::size_t>(t), m_.size() - 2);
-  const double w = t - static_cast<double>(i);
-  HertzCoefficients c;
-  c.m = (1 - w) * m_[i] + w * m_[i + 1];
-  c.n = (1 - w) * n_[i] + w * n_[i + 1];
-  c.e = std::sqrt(std::max(0.0, 1 - (c.n / c.m) * (c.n / c.m)));
-  return c;
 }
 
 double hertz_theta(double A, double B) { return std::acos(std::abs(B - A) / (A + B)); }

@@ -10,6 +10,9 @@
 // K, E complete elliptic integrals of the first and second kind with modulus e (std::comp_ellint_1/2).
 // The major semi-axis lies along the direction of the smaller relative curvature.
 
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "wheelset/contact/elastic.hpp"
@@ -43,19 +46,31 @@ Curvatures curvatures_from_radii(double wheel_rolling_radius, double wheel_trans
 HertzPatch hertz(double N, double A, double B, const Elastic& elastic);
 
 /// Hertz coefficients for a given curvature ratio: ratio = max(A,B)/min(A,B) >= 1.
-/// Returns m (major), n (minor) and the modulus e of the ellipse.
+/// Returns m (major), n (minor) and the modulus e of the ellipse, to round-off (K and E from the arithmetic-geometric
+/// mean; tests/contact/fast_coefficients_test.cpp checks Johnson's relations with std::comp_ellint_1/2).
 struct HertzCoefficients {
   double m = 1, n = 1, e = 0;
 };
 HertzCoefficients hertz_coefficients(double curvature_ratio);
 
-/// hertz_coefficients() tabulated in ln(ratio) for use inside right-hand sides (the exact inversion bisects).
+/// hertz_coefficients() tabulated in ln(ratio) for use inside right-hand sides (the exact inversion iterates).
 /// Linear interpolation on 4096 points up to max_ratio: relative error below 1e-6 (tests/contact/hertz_test.cpp).
+/// Built in about 2 ms (Newton's method on the arithmetic-geometric mean, see hertz.cpp).
 class HertzCoefficientTable {
  public:
   explicit HertzCoefficientTable(double max_ratio = 1e4, int points = 4096);
-  /// Coefficients for curvature ratio >= 1 (clamped to max_ratio).
-  HertzCoefficients at(double ratio) const;
+  /// Coefficients for curvature ratio >= 1 (clamped to max_ratio). Inline: called in every model evaluation,
+  /// where e is often not needed.
+  HertzCoefficients at(double ratio) const {
+    const double t = std::clamp(std::log(std::max(ratio, 1.0)), 0.0, max_ln_) / step_;
+    const auto i = std::min(static_cast<std::size_t>(t), m_.size() - 2);
+    const double w = t - static_cast<double>(i);
+    HertzCoefficients c;
+    c.m = (1 - w) * m_[i] + w * m_[i + 1];
+    c.n = (1 - w) * n_[i] + w * n_[i + 1];
+    c.e = std::sqrt(std::max(0.0, 1 - (c.n / c.m) * (c.n / c.m)));
+    return c;
+  }
 
  private:
   double step_ = 0, max_ln_ = 0;

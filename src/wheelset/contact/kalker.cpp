@@ -35,19 +35,25 @@ constexpr std::array<KalkerTableRow, 20> table{{
     {false, 0.1, {10.7, 11.7, 12.9}, {10.7, 12.8, 16}, {12.2, 14.6, 18}, {0.795, 0.526, 0.228}},
 }};
 
-// Table value at g within [0.1, 1] on one side, interpolated in g (linear) and nu.
-KalkerCoefficients from_table(bool a_over_b_side, double g, double nu) {
+// The coefficients of a table row at nu.
+KalkerCoefficients row_at_nu(const KalkerTableRow& r, double nu) {
+  return {kalker_interpolate_nu(r.C11, nu), kalker_interpolate_nu(r.C22, nu), kalker_interpolate_nu(r.C23, nu),
+          kalker_interpolate_nu(r.C33, nu)};
+}
+
+// Table value at g within [0.1, 1] on one side, interpolated linearly in g between the coefficients at nu of the
+// rows, at_row(i) for row i of the table.
+template <class AtRow>
+KalkerCoefficients from_table(bool a_over_b_side, double g, const AtRow& at_row) {
   // Rows of a side sorted by increasing g: a/b side is rows 0..9, b/a side rows 19..10.
-  auto row = [&](int k) -> const KalkerTableRow& { return a_over_b_side ? table[k] : table[19 - k]; };
+  auto row = [&](int k) { return a_over_b_side ? k : 19 - k; };
   int k = static_cast<int>(std::floor((g - 0.1) / 0.1 + 1e-12));
   k = std::clamp(k, 0, 8);
-  const KalkerTableRow& r0 = row(k);
-  const KalkerTableRow& r1 = row(k + 1);
-  const double t = (g - r0.g) / (r1.g - r0.g);
-  auto lerp = [&](const std::array<double, 3>& c0, const std::array<double, 3>& c1) {
-    return (1 - t) * kalker_interpolate_nu(c0, nu) + t * kalker_interpolate_nu(c1, nu);
-  };
-  return {lerp(r0.C11, r1.C11), lerp(r0.C22, r1.C22), lerp(r0.C23, r1.C23), lerp(r0.C33, r1.C33)};
+  const double g0 = table[static_cast<std::size_t>(row(k))].g, g1 = table[static_cast<std::size_t>(row(k + 1))].g;
+  const double t = (g - g0) / (g1 - g0);
+  const KalkerCoefficients c0 = at_row(row(k)), c1 = at_row(row(k + 1));
+  auto lerp = [&](double v0, double v1) { return (1 - t) * v0 + t * v1; };
+  return {lerp(c0.C11, c1.C11), lerp(c0.C22, c1.C22), lerp(c0.C23, c1.C23), lerp(c0.C33, c1.C33)};
 }
 
 // Slender-ellipse asymptotes (CONTACT m_hertz.f90; data file header). Side a/b: g = a/b -> 0.
@@ -62,7 +68,7 @@ KalkerCoefficients asymptote(bool a_over_b_side, double g, double nu) {
     const double L = std::log(16 / (g * g));
     c.C11 = 2 * pi / ((L - 2 * nu) * g) * (1 + (3 - std::log(4.0)) / (L - 2 * nu));
     c.C22 = 2 * pi / g * (1 + (1 - nu) * (3 - std::log(4.0)) / ((1 - nu) * L + 2 * nu)) / ((1 - nu) * L + 2 * nu);
-    c.C23 = 2 * pi / (3 * std::pow(g, 1.5) * ((1 - nu) * L - 2 + 4 * nu));
+    c.C23 = 2 * pi / (3 * g * std::sqrt(g) * ((1 - nu) * L - 2 + 4 * nu));
     c.C33 = 0;  // no asymptote known; the caller holds the table value
   }
   return c;
@@ -78,16 +84,32 @@ double kalker_interpolate_nu(const std::array<double, 3>& c, double nu) {
   return 1.0 / inv;
 }
 
-KalkerCoefficients kalker_coefficients(double a_over_b, double nu) {
-  require_positive(a_over_b, "semi-axis ratio a/b", "");
+namespace {
+
+void require_valid_nu(double nu) {
   require_finite(nu, "Poisson's ratio nu", "");
   if (nu < 0.0 || nu > 0.5) throw InputError("Poisson's ratio nu must be in [0, 0.5] for Kalker's table, got " + format_value(nu));
+}
+
+// The table and the asymptote of a side at its end g = 0.1.
+struct TableEdge {
+  KalkerCoefficients table, asymptote;
+};
+template <class AtRow>
+TableEdge edge_of(bool a_over_b_side, double nu, const AtRow& at_row) {
+  return {from_table(a_over_b_side, 0.1, at_row), asymptote(a_over_b_side, 0.1, nu)};
+}
+
+// The coefficients at a/b and nu, the table's rows at nu given by at_row(i) and its ends by edge(side).
+template <class AtRow, class Edge>
+KalkerCoefficients lookup(double a_over_b, double nu, const AtRow& at_row, const Edge& edge) {
+  require_positive(a_over_b, "semi-axis ratio a/b", "");
   const bool side = a_over_b <= 1.0;
   const double g = side ? a_over_b : 1.0 / a_over_b;
-  if (g >= 0.1) return from_table(side, g, nu);
+  if (g >= 0.1) return from_table(side, g, at_row);
   // Outside the table: asymptote scaled to meet the table at g = 0.1.
-  const KalkerCoefficients t = from_table(side, 0.1, nu);
-  const KalkerCoefficients a1 = asymptote(side, 0.1, nu);
+  const TableEdge e = edge(side);
+  const KalkerCoefficients &t = e.table, &a1 = e.asymptote;
   const KalkerCoefficients a = asymptote(side, g, nu);
   KalkerCoefficients c;
   c.C11 = a.C11 * t.C11 / a1.C11;
@@ -97,10 +119,29 @@ KalkerCoefficients kalker_coefficients(double a_over_b, double nu) {
   return c;
 }
 
-CreepStiffness creep_stiffness(double a, double b, double G, const KalkerCoefficients& c) {
-  const double ab = a * b;
-  const double c_ = std::sqrt(ab);
-  return {G * ab * c.C11, G * ab * c.C22, G * ab * c_ * c.C23, G * ab * ab * c.C33};
+}  // namespace
+
+KalkerCoefficients kalker_coefficients(double a_over_b, double nu) {
+  require_valid_nu(nu);
+  auto at_row = [&](int i) { return row_at_nu(table[static_cast<std::size_t>(i)], nu); };
+  return lookup(a_over_b, nu, at_row, [&](bool side) { return edge_of(side, nu, at_row); });
+}
+
+KalkerCoefficientTable::KalkerCoefficientTable(double nu) : nu_(nu) {
+  require_valid_nu(nu);
+  for (std::size_t i = 0; i < table.size(); ++i) rows_[i] = row_at_nu(table[i], nu);
+  auto at_row = [&](int i) { return rows_[static_cast<std::size_t>(i)]; };
+  for (const bool side : {false, true}) {
+    const TableEdge e = edge_of(side, nu, at_row);
+    edge_table_[side] = e.table;
+    edge_asymptote_[side] = e.asymptote;
+  }
+}
+
+KalkerCoefficients KalkerCoefficientTable::at(double a_over_b) const {
+  return lookup(
+      a_over_b, nu_, [&](int i) { return rows_[static_cast<std::size_t>(i)]; },
+      [&](bool side) { return TableEdge{edge_table_[side], edge_asymptote_[side]}; });
 }
 
 }  // namespace wheelset::contact

@@ -13,6 +13,7 @@
 //    asymptote in our sources and is held at its g = 0.1 value (stated in docs/model.md).
 
 #include <array>
+#include <cmath>
 
 namespace wheelset::contact {
 
@@ -26,6 +27,21 @@ struct KalkerCoefficients {
 /// Coefficients at semi-axis ratio a/b (> 0, finite) and Poisson's ratio nu in [0, 0.5].
 /// Throws InputError outside those domains.
 KalkerCoefficients kalker_coefficients(double a_over_b, double nu);
+
+/// kalker_coefficients() at one Poisson's ratio, the table's rows interpolated in nu once: for a caller looking
+/// coefficients up at many a/b (a model, at every evaluation). The same values as kalker_coefficients(a_over_b, nu).
+class KalkerCoefficientTable {
+ public:
+  /// Throws InputError for nu outside [0, 0.5].
+  explicit KalkerCoefficientTable(double nu);
+  /// Coefficients at a/b (> 0, finite; InputError otherwise).
+  KalkerCoefficients at(double a_over_b) const;
+
+ private:
+  double nu_ = 0;
+  std::array<KalkerCoefficients, 20> rows_{};  ///< the rows of kalker_table() at nu_
+  KalkerCoefficients edge_table_[2]{}, edge_asymptote_[2]{};  ///< per side (b/a, a/b): table, asymptote at g = 0.1
+};
 
 /// Kalker/CONTACT's interpolation in nu of a coefficient given at nu = 0, 0.25, 0.5 (quadratic in 1/C).
 double kalker_interpolate_nu(const std::array<double, 3>& at_0_025_05, double nu);
@@ -44,6 +60,10 @@ const std::array<KalkerTableRow, 20>& kalker_table();
 struct CreepStiffness {
   double f11 = 0, f22 = 0, f23 = 0, f33 = 0;
 };
-CreepStiffness creep_stiffness(double a, double b, double G, const KalkerCoefficients& c);
+inline CreepStiffness creep_stiffness(double a, double b, double G, const KalkerCoefficients& c) {
+  const double ab = a * b;
+  const double c_ = std::sqrt(ab);
+  return {G * ab * c.C11, G * ab * c.C22, G * ab * c_ * c.C23, G * ab * ab * c.C33};
+}
 
 }  // namespace wheelset::contact

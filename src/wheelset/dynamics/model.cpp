@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "wheelset/core/error.hpp"
@@ -16,7 +17,10 @@ double nadal_limit(double flange_angle, double mu) {
 }
 
 WheelsetModel::WheelsetModel(ModelConfig config, std::shared_ptr<const GeometrySource> geometry, track::Track track)
-    : config_(std::move(config)), geometry_(std::move(geometry)), track_(std::move(track)) {
+    : config_(std::move(config)),
+      geometry_(std::move(geometry)),
+      track_(std::move(track)),
+      kalker_(config_.contact.elastic.nu) {
   WHEELSET_ASSERT(geometry_ != nullptr);
   const Inertia& in = config_.inertia;
   require_positive(in.mass, "wheelset mass", "kg");
@@ -71,36 +75,122 @@ namespace {
 
 struct Frame {  // non-spinning wheelset axes, in the track frame
   Vector3d e1, e2p, e3p;
+  double cps, sps, cph, sph;  // cos and sin of psi and phi
 };
 
 // Yaw psi about z_T, then roll phi about e1 (spec §1.2).
 Frame frame_of(double psi, double phi) {
   const double cps = std::cos(psi), sps = std::sin(psi), cph = std::cos(phi), sph = std::sin(phi);
   const Vector3d e2(-sps, cps, 0), e3(0, 0, 1);
-  return {Vector3d(cps, sps, 0), cph * e2 + sph * e3, -sph * e2 + cph * e3};
+  return {Vector3d(cps, sps, 0), cph * e2 + sph * e3, -sph * e2 + cph * e3, cps, sps, cph, sph};
 }
 
 // Contact point, normal and tangents of one wheel (spec §1.3), with the exact contact-point lead angle theta
 // (the wheel normal is perpendicular to the rail direction x_T).
 struct ContactFrame {
   Vector3d p, n, t1, t2;
-  double theta;
+  double st, ct;  // sin and cos of theta
 };
 
-ContactFrame contact_frame(const Frame& f, double s, const WheelContact& w, double psi, double phi, bool lead) {
-  const double A = std::cos(psi), B = std::sin(phi) * std::sin(psi);
-  const double C = s * std::tan(w.delta) * std::cos(phi) * std::sin(psi);
-  const double h = std::hypot(A, B);
-  ContactFrame c;
-  c.theta = lead ? std::atan2(B, A) + std::asin(std::clamp(C / h, -1.0, 1.0)) : 0.0;
-  const double st = std::sin(c.theta), ct = std::cos(c.theta);
+// f is the frame at the wheelset's yaw and roll.
+ContactFrame contact_frame(const Frame& f, double s, const WheelContact& w, bool lead) {
   const double sd = std::sin(w.delta), cd = std::cos(w.delta);
+  ContactFrame c;
+  c.st = 0;
+  c.ct = 1;
+  if (lead) {
+    // theta = alpha + beta with alpha = atan2(B, A) and beta = asin(C / h), h = |(A, B)|: its sine and cosine
+    // from those of alpha (A / h, B / h) and beta (c, sqrt(1 - c^2)) without evaluating the angles.
+    const double A = f.cps, B = f.sph * f.sps, C = s * (sd / cd) * f.cph * f.sps;
+    const double h = std::sqrt(A * A + B * B);
+    const double sb = std::clamp(C / h, -1.0, 1.0), cb = std::sqrt(1 - sb * sb);
+    c.st = (B * cb + A * sb) / h;
+    c.ct = (A * cb - B * sb) / h;
+  }
+  const double st = c.st, ct = c.ct;
   c.p = s * w.axial * f.e2p + w.r * (st * f.e1 - ct * f.e3p);
   c.n = cd * (ct * f.e3p - st * f.e1) - s * sd * f.e2p;
   c.t1 = ct * f.e1 + st * f.e3p;
   c.t2 = c.n.cross(c.t1);
   return c;
 }
+
+// The same with the angles spelled out: f = frame_of(psi, phi) carries their sines and cosines.
+ContactFrame contact_frame(const Frame& f, double s, const WheelContact& w, double /*psi*/, double /*phi*/,
+                           bool lead) {
+  return contact_frame(f, s, w, lead);
+}
+
+// Gaussian elimination with partial pivoting for the small linear system of an evaluation (at most 8 unknowns):
+// factored once per evaluation, solved at every normal-force iteration. At these sizes Eigen's PartialPivLU spends
+// more on its general (blocked, dynamic-size) code than on the arithmetic. The sizes that occur (4 on rigid rails,
+// 6 and 7 on flexible ones) get loops of fixed length. A singular matrix gives non-finite solutions, which the
+// iteration reports as not converged.
+class SmallLU {
+ public:
+  static constexpr int kMax = 8;
+  template <class Matrix>
+  explicit SmallLU(const Matrix& A) : n_(static_cast<int>(A.rows())) {
+    WHEELSET_ASSERT(A.rows() == A.cols() && n_ <= kMax);
+    for (int i = 0; i < n_; ++i)
+      for (int j = 0; j < n_; ++j) a_[i][j] = A(i, j);
+    switch (n_) {
+      case 4: factor<4>(); break;
+      case 6: factor<6>(); break;
+      case 7: factor<7>(); break;
+      default: factor<0>(); break;
+    }
+  }
+  /// x = A^-1 b (x may be b).
+  void solve(const double* b, double* x) const {
+    switch (n_) {
+      case 4: solve<4>(b, x); break;
+      case 6: solve<6>(b, x); break;
+      case 7: solve<7>(b, x); break;
+      default: solve<0>(b, x); break;
+    }
+  }
+
+ private:
+  // N = n_, or 0 for any n_.
+  template <int N>
+  void factor() {
+    const int n = N > 0 ? N : n_;
+    for (int k = 0; k < n; ++k) {
+      int p = k;
+      for (int i = k + 1; i < n; ++i)
+        if (std::abs(a_[i][k]) > std::abs(a_[p][k])) p = i;
+      perm_[k] = p;
+      if (p != k)
+        for (int j = 0; j < n; ++j) std::swap(a_[k][j], a_[p][j]);
+      inv_diag_[k] = 1 / a_[k][k];
+      for (int i = k + 1; i < n; ++i) {
+        const double l = a_[i][k] * inv_diag_[k];
+        a_[i][k] = l;
+        for (int j = k + 1; j < n; ++j) a_[i][j] -= l * a_[k][j];
+      }
+    }
+  }
+  template <int N>
+  void solve(const double* b, double* x) const {
+    const int n = N > 0 ? N : n_;
+    double y[kMax];
+    for (int i = 0; i < n; ++i) y[i] = b[i];
+    for (int k = 0; k < n; ++k) std::swap(y[k], y[perm_[k]]);
+    for (int i = 1; i < n; ++i)
+      for (int j = 0; j < i; ++j) y[i] -= a_[i][j] * y[j];
+    for (int i = n - 1; i >= 0; --i) {
+      for (int j = i + 1; j < n; ++j) y[i] -= a_[i][j] * y[j];
+      y[i] *= inv_diag_[i];
+    }
+    for (int i = 0; i < n; ++i) x[i] = y[i];
+  }
+
+  int n_;
+  double a_[kMax][kMax];  // L (unit diagonal, below) and U of the rows permuted as perm_ says
+  double inv_diag_[kMax];  // 1 / U(k, k)
+  int perm_[kMax];         // row k was swapped with row perm_[k] at step k
+};
 
 }  // namespace
 
@@ -317,8 +407,8 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   e.phid = phid;
   e.mode = mode;
 
-  const double cph = std::cos(phi), sph = std::sin(phi);
   const Frame f = frame_of(psi, phi);
+  const double cph = f.cph, sph = f.sph;
   const Vector3d e3(0, 0, 1);
 
   const double omega2 = V / r0_ + beta;  // absolute axle spin
@@ -339,12 +429,12 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
     ContactState& cs = e.contact[c];
     cs.wheel = i;
     cs.geometry = c < 2 ? g.wheel[c] : extra;
-    cf[c] = contact_frame(f, s, cs.geometry, psi, phi, config_.terms.contact_lead);
+    cf[c] = contact_frame(f, s, cs.geometry, config_.terms.contact_lead);
     const Vector3d v = v_cg + omega_abs.cross(cf[c].p) - Vector3d(0, yrd[i], 0);
     cs.xi = v.dot(cf[c].t1) / V;
     cs.eta = v.dot(cf[c].t2) / V;
     cs.spin = config_.contact.spin_creep ? omega_abs.dot(cf[c].n) / V : 0.0;
-    cs.lead = cs.geometry.r * std::sin(cf[c].theta);
+    cs.lead = cs.geometry.r * cf[c].st;
   }
 
   // External loads other than the contacts: force and moment about the cg, in the track frame.
@@ -396,10 +486,11 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
 
   // The linear system. Unknowns: ydd (absent when locked on rigid rails), psidd, the normal forces, the rail
   // accelerations (flexible). Rows: lateral, vertical, roll, yaw, the rails, and, when locked on flexible rails,
-  // the constraint ydd = (ydd_rL + ydd_rR)/2. The matrix depends on the geometry only.
+  // the constraint ydd = ydd_rk. The matrix depends on the geometry only. Locked, the third normal force is the
+  // additional unknown: on rigid rails in place of ydd, on flexible rails with the constraint's row.
   const bool has_ydd = !locked || flex;
   const int iy = has_ydd ? 0 : -1, ipsi = has_ydd ? 1 : 0, iN = ipsi + 1, ir = iN + nc;
-  const int n = ir + (flex ? 2 : 0) + (locked && flex ? 1 : 0);
+  const int n = ir + (flex ? 2 : 0);
   using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
   using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
   Mat A = Mat::Zero(n, n);
@@ -432,20 +523,36 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
       A(6, ir + k2) = -1;
     }
   }
-  // Rows 0..3 are the body equations, 4, 5 the rails (when flexible), 6 the lock; as many as unknowns.
-  const Eigen::PartialPivLU<Mat> lu(A);
+  // Rows 0..3 are the body equations, 4, 5 the rails (when flexible), 6 the lock; as many as unknowns (4, 6 or 7).
+  const SmallLU lu(A);
 
   const double tol = config_.contact.normal_tolerance * W;
   Vec sol(n);
-  Vector3d T[3];
   e.converged = false;
   // Kalker's coefficients depend on the ellipse's shape a/b = ka/kb only, not on N: once per evaluation.
   contact::KalkerCoefficients kalker[3];
   for (int c = 0; c < nc; ++c)
-    kalker[c] = contact::kalker_coefficients(e.contact[c].geometry.ka / e.contact[c].geometry.kb,
-                                             config_.contact.elastic.nu);
+    kalker[c] = kalker_.at(e.contact[c].geometry.ka / e.contact[c].geometry.kb);
+  // The right-hand side is affine in the creep forces: b = b0 + sum_c C_c (Fx, Fy, Mz)_c. The columns of C_c are
+  // the lateral and vertical components and the moments about e1 and e3' of a unit force along t1 and along t2 at
+  // p and of a unit spin moment about n; on flexible rails the wheel's rail takes minus the lateral component.
+  Vec b0 = Vec::Zero(n);
+  b0(0) = F_ext.y() + g_lat;
+  b0(1) = F_ext.z() + g_vert - m * Qz;
+  b0(2) = M_ext.dot(f.e1) - Ix * psid_e * psid_e * sph * cph + Iy_gyro * omega2 * psid_e * cph - Ix * Qphi;
+  b0(3) = M_ext.dot(f.e3p) + 2 * Iz * psid_e * phid_e * sph - Iy_gyro * omega2 * phid_e - Iz * cph * omega_Tz_rate;
+  if (flex)
+    for (int i = 0; i < 2; ++i) b0(4 + i) = -config_.rails.damping * yrd[i] - config_.rails.stiffness * yr[i];
+  Eigen::Matrix<double, 4, 3> C[3];
+  for (int c = 0; c < nc; ++c) {
+    const Vector3d pxt1 = cf[c].p.cross(cf[c].t1), pxt2 = cf[c].p.cross(cf[c].t2);
+    C[c] << cf[c].t1.y(), cf[c].t2.y(), 0,  //
+        cf[c].t1.z(), cf[c].t2.z(), 0,      //
+        pxt1.dot(f.e1), pxt2.dot(f.e1), cf[c].n.dot(f.e1),  //
+        pxt1.dot(f.e3p), pxt2.dot(f.e3p), cf[c].n.dot(f.e3p);
+  }
   auto solve_for = [&](const double Nin[3], double Nout[3]) {
-    Vector3d T_sum = Vector3d::Zero(), M_T = Vector3d::Zero();
+    Vec b = b0;
     for (int c = 0; c < nc; ++c) {
       ContactState& cs = e.contact[c];
       const double Ni = std::max(Nin[c], 0.0);
@@ -464,22 +571,11 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
       cs.Mz = config_.contact.spin_moment ? F.Mz : 0.0;
       cs.a = ci.a;
       cs.b = ci.b;
-      T[c] = cs.Fx * cf[c].t1 + cs.Fy * cf[c].t2;
-      T_sum += T[c];
-      M_T += cf[c].p.cross(T[c]) + cs.Mz * cf[c].n;
+      const Eigen::Vector4d bc = C[c] * Vector3d(cs.Fx, cs.Fy, cs.Mz);
+      b.head<4>() += bc;
+      if (flex) b(4 + cs.wheel) -= bc(0);
     }
-    const Vector3d Ft = T_sum + F_ext;
-    const Vector3d Mt = M_T + M_ext;
-    Vec b = Vec::Zero(n);
-    b(0) = Ft.y() + g_lat;
-    b(1) = Ft.z() + g_vert - m * Qz;
-    b(2) = Mt.dot(f.e1) - Ix * psid_e * psid_e * sph * cph + Iy_gyro * omega2 * psid_e * cph - Ix * Qphi;
-    b(3) = Mt.dot(f.e3p) + 2 * Iz * psid_e * phid_e * sph - Iy_gyro * omega2 * phid_e - Iz * cph * omega_Tz_rate;
-    if (flex) {
-      for (int i = 0; i < 2; ++i) b(4 + i) = -config_.rails.damping * yrd[i] - config_.rails.stiffness * yr[i];
-      for (int c = 0; c < nc; ++c) b(4 + e.contact[c].wheel) -= T[c].y();
-    }
-    sol = lu.solve(b);
+    lu.solve(b.data(), sol.data());
     for (int c = 0; c < nc; ++c) Nout[c] = sol(iN + c);
   };
 
@@ -495,8 +591,15 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
     F = V3::Zero();
     for (int c = 0; c < nc; ++c) F(c) = Nout[c] - Nin(c);
   };
-  V3 Nv = V3::Zero(), F;
-  for (int c = 0; c < nc; ++c) Nv(c) = memory.N[c];
+  // The starting guess: the previous evaluation's normal forces, extrapolated in time (the evaluations of an
+  // integration follow the solution; its stages lie within a step of each other) while that did better than the
+  // plain previous value.
+  const bool continued = memory.contacts == nc;  // N, H and dN_dt belong to this contact set
+  V3 Nv = V3::Zero(), F, N_extrapolated = V3::Zero();
+  for (int c = 0; c < nc; ++c) {
+    N_extrapolated(c) = memory.N[c] + (continued ? memory.dN_dt[c] * (t - memory.t_N) : 0.0);
+    Nv(c) = memory.extrapolate ? N_extrapolated(c) : memory.N[c];
+  }
   residual(Nv, F);
   int it = 1;
   bool fresh = false;  // H was just rebuilt from differences: take its step whatever it gives
@@ -540,8 +643,22 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   if (!e.converged) return false;
   // sol, the creep forces and the accelerations are those of the accepted Nv (its residual is below tol).
   double N[3] = {Nv(0), Nv(1), Nv(2)};
-  std::copy(N, N + 3, memory.N);
   memory.H = H;
+  // The rate from the previous evaluation to this one, where the change of N stands well above the iteration's
+  // tolerance (between close evaluations, as in a root search, the difference is round-off: keep the rate).
+  double dN = 0, miss = 0;
+  for (int c = 0; c < nc; ++c) {
+    dN = std::max(dN, std::abs(N[c] - memory.N[c]));
+    miss = std::max(miss, std::abs(N[c] - N_extrapolated(c)));
+  }
+  memory.extrapolate = continued && miss < dN;
+  const bool rate = continued && dN > 1e2 * tol && t != memory.t_N;
+  for (int c = 0; c < 3; ++c) {
+    if (rate) memory.dN_dt[c] = c < nc ? (N[c] - memory.N[c]) / (t - memory.t_N) : 0.0;
+    if (!continued) memory.dN_dt[c] = 0;
+  }
+  std::copy(N, N + 3, memory.N);
+  memory.t_N = t;
   memory.contacts = nc;
 
   e.ydd = has_ydd ? sol(iy) : 0.0;
@@ -557,7 +674,7 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   for (int c = 0; c < nc; ++c) {
     ContactState& cs = e.contact[c];
     cs.N = N[c];
-    cs.force = N[c] * cf[c].n + T[c];
+    cs.force = N[c] * cf[c].n + cs.Fx * cf[c].t1 + cs.Fy * cf[c].t2;
     const Vector3d M = cf[c].p.cross(cs.force) + cs.Mz * cf[c].n;
     M_axle += M;
     e.lateral_total += cs.force.y();

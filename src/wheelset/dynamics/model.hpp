@@ -58,11 +58,15 @@ struct Evaluation {
 };
 
 /// What the normal-force iteration carries from one evaluation to the next (docs/model.md §5.4): the normal
-/// forces (the next starting guess) and Broyden's approximation of the inverse Jacobian of the iteration.
+/// forces, Broyden's approximation of the inverse Jacobian of the iteration, and the rate of change of the normal
+/// forces along the solution (from two evaluations): the next starting guess is N + dN_dt (t - t_N) (or N).
 struct NormalForceMemory {
   double N[3] = {0, 0, 0};  ///< [N], per contact
   Eigen::Matrix3d H = -Eigen::Matrix3d::Identity();
-  int contacts = 0;         ///< how many contacts H belongs to (0: no H yet)
+  int contacts = 0;         ///< how many contacts N, H and dN_dt belong to (0: none, N is only a starting guess)
+  double t_N = 0;           ///< the time of N [s]
+  double dN_dt[3] = {0, 0, 0};  ///< [N/s]
+  bool extrapolate = false;     ///< the extrapolation came nearer N than N's predecessor did
 };
 
 struct ModelConfig {
@@ -137,6 +141,7 @@ class WheelsetModel {
   ModelConfig config_;
   std::shared_ptr<const GeometrySource> geometry_;
   track::Track track_;
+  contact::KalkerCoefficientTable kalker_;  ///< Kalker's coefficients at the contact's Poisson's ratio
   std::unique_ptr<contact::CreepLaw> law_;
   double r0_ = 0, a0_ = 0;
   GeometryLimits limits_;

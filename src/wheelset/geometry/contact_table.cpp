@@ -182,9 +182,12 @@ TableSample ContactTable::at(double y, double psi) const noexcept {
   }
   const auto& br = branches_[b];
   s.branch = static_cast<int>(b);
-  // Interval.
-  std::size_t k;
-  {
+  // Interval: k with br[k].y <= y < br[k + 1].y (clamped to the branch). The yaw splines' knots are the branch's
+  // points (less any failed yawed solve) in one array of doubles, far quicker to search than the (large) points:
+  // their interval is tried first.
+  const std::size_t last = br.size() - 2;
+  std::size_t k = std::min(z2_[b].interval(y), last);
+  if (!((k == 0 || br[k].y <= y) && (k == last || y < br[k + 1].y))) {
     std::size_t lo = 0, hi = br.size() - 1;
     while (hi - lo > 1) {
       const std::size_t mid = (lo + hi) / 2;
@@ -198,7 +201,8 @@ TableSample ContactTable::at(double y, double psi) const noexcept {
   const double x0 = p0.y, x1 = p1.y;
   const core::Eval3 z = core::hermite5(y, x0, x1, p0.z, p1.z);
   const core::Eval3 ph = core::hermite5(y, x0, x1, p0.phi, p1.phi);
-  const core::Eval3 z2 = z2_[b].eval(y), p2 = phi2_[b].eval(y);
+  std::size_t hint_z = k, hint_phi = k;  // (the splines' knots are the branch's points, see above)
+  const core::Eval3 z2 = z2_[b].eval(y, hint_z), p2 = phi2_[b].eval(y, hint_phi);
   const double q = 0.5 * psi * psi;
   s.z = z.f + q * z2.f;
   s.z_y = z.d1 + q * z2.d1;

@@ -53,6 +53,16 @@ struct Integrator::Impl {
   double pending_t = 0;
   std::vector<double> pending_x;
   std::vector<int> pending_events;
+  // The step to restart with after reset(): the last accepted one (0: none yet, ARKODE estimates one). ARKODE's own
+  // estimate after a restart is often a small fraction of the steps before (at the wheelset's contact switches
+  // 1e-6 s against 1e-4 s), costs evaluations itself, and the steps then take several more steps to grow back.
+  double restart_step = 0;
+  // The last right-hand side evaluated (valid after a successful evaluation, cleared by reset()): ARKODE's dense
+  // output of degree 4 evaluates f at the same point of the last step (tau = -1/3) at every output time and at every
+  // iteration of the root search, and the events between those calls evict the model's own one-point cache.
+  bool f_valid = false;
+  double f_t = 0;
+  std::vector<double> f_x, f_dx;
 
   bool dense_output(double t, std::vector<double>& x) {
     const int flag = implicit ? ARKStepGetDky(mem, t, 0, out) : ERKStepGetDky(mem, t, 0, out);
@@ -77,9 +87,19 @@ struct Integrator::Impl {
   static int f(realtype t, N_Vector yv, N_Vector ydot, void* user) {
     auto* self = static_cast<Impl*>(user);
     const double* x = N_VGetArrayPointer(yv);
+    double* dx = N_VGetArrayPointer(ydot);
+    if (self->f_valid && t == self->f_t && std::equal(x, x + self->n, self->f_x.begin())) {
+      std::copy(self->f_dx.begin(), self->f_dx.end(), dx);
+      return 0;
+    }
     for (int i = 0; i < self->n; ++i)
       if (!std::isfinite(x[i])) return 1;  // recoverable: ARKODE retries with a smaller step
-    return self->sys.rhs(t, x, N_VGetArrayPointer(ydot)) ? 0 : 1;
+    self->f_valid = self->sys.rhs(t, x, dx);
+    if (!self->f_valid) return 1;
+    self->f_t = t;
+    self->f_x.assign(x, x + self->n);
+    self->f_dx.assign(dx, dx + self->n);
+    return 0;
   }
   static int g(realtype t, N_Vector yv, realtype* gout, void* user) {
     auto* self = static_cast<Impl*>(user);
@@ -191,6 +211,11 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
     realtype t = 0;
     const int flag = m.implicit ? ARKStepEvolve(m.mem, tout, m.y, &t, ARK_ONE_STEP)
                                 : ERKStepEvolve(m.mem, tout, m.y, &t, ARK_ONE_STEP);
+    if (flag == ARK_SUCCESS || flag == ARK_TSTOP_RETURN || flag == ARK_ROOT_RETURN) {
+      double h = 0;
+      if ((m.implicit ? ARKStepGetLastStep(m.mem, &h) : ERKStepGetLastStep(m.mem, &h)) == ARK_SUCCESS && h > 0)
+        m.restart_step = h;
+    }
     if (flag == ARK_SUCCESS || flag == ARK_TSTOP_RETURN) {
       m.t_internal = t;
       N_VScale(1.0, m.y, m.last);
@@ -240,7 +265,14 @@ void Integrator::reset(double t, const std::vector<double>& x) {
   std::copy(x.begin(), x.end(), N_VGetArrayPointer(m.y));
   N_VScale(1.0, m.y, m.last);
   m.t_internal = t;
-  if (m.implicit) ARKStepReset(m.mem, t, m.y); else ERKStepReset(m.mem, t, m.y);
+  m.f_valid = false;  // the system may have changed (a contact switch)
+  if (m.implicit) {
+    ARKStepReset(m.mem, t, m.y);
+    if (m.restart_step > 0) ARKStepSetInitStep(m.mem, m.restart_step);
+  } else {
+    ERKStepReset(m.mem, t, m.y);
+    if (m.restart_step > 0) ERKStepSetInitStep(m.mem, m.restart_step);
+  }
 }
 
 IntegratorCounts Integrator::counts() const {

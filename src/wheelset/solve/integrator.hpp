@@ -18,6 +18,8 @@ class OdeSystem {
   virtual int size() const = 0;
   /// Evaluates f. Returns false when the state is outside the model's domain (e.g. non-finite, an iteration did
   /// not converge); the integrator then retries with a smaller step and fails if that does not help.
+  /// f must be a function of (t, x) from one Integrator::reset to the next: the integrator reuses the last value
+  /// when asked for the same (t, x) again.
   virtual bool rhs(double t, const double* x, double* dxdt) = 0;
   virtual int num_events() const { return 0; }
   /// Evaluates the event functions g[0..num_events()).
@@ -39,7 +41,7 @@ struct IntegratorOptions {
   Method method = Method::fehlberg45;
   double rtol = 1e-6;                ///< relative tolerance [-], > 0
   std::vector<double> atol;          ///< absolute tolerance per state (units of the state); empty: 1e-9 for all
-  double initial_step = 0;           ///< first step [s]; 0 lets ARKODE choose
+  double initial_step = 0;           ///< first step [s]; 0 lets ARKODE choose (after a reset: see reset())
   double max_step = 0;               ///< largest step [s]; 0 = unlimited
   long max_steps = 2'000'000;        ///< steps allowed per call of advance() before failing
 };
@@ -67,7 +69,9 @@ class Integrator {
 
   /// Integrates towards tout; stops early at an event or failure. x receives the state at the time reached.
   AdvanceResult advance(double tout, std::vector<double>& x);
-  /// Restarts from (t, x) (after an event that changed the model, e.g. a contact switch): forgets the step history.
+  /// Restarts from (t, x) (after an event that changed the model, e.g. a contact switch): forgets the step history
+  /// and the last right-hand side; the first step tried is the last accepted one (ARKODE's error test takes it
+  /// or shrinks it).
   void reset(double t, const std::vector<double>& x);
   IntegratorCounts counts() const;
 
