@@ -115,12 +115,6 @@ ContactFrame contact_frame(const Frame& f, double s, const WheelContact& w, bool
   return c;
 }
 
-// The same with the angles spelled out: f = frame_of(psi, phi) carries their sines and cosines.
-ContactFrame contact_frame(const Frame& f, double s, const WheelContact& w, double /*psi*/, double /*phi*/,
-                           bool lead) {
-  return contact_frame(f, s, w, lead);
-}
-
 // Gaussian elimination with partial pivoting for the small linear system of an evaluation (at most 8 unknowns):
 // factored once per evaluation, solved at every normal-force iteration. At these sizes Eigen's PartialPivLU spends
 // more on its general (blocked, dynamic-size) code than on the arithmetic. The sizes that occur (4 on rigid rails,
@@ -284,7 +278,7 @@ WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x, double y_
   const Frame f = frame_of(psi, tread.phi);
   auto normal_direction = [&](const WheelContact& w, int wheel) {
     const double side = wheel == 0 ? 1.0 : -1.0;
-    const ContactFrame c = contact_frame(f, side, w, psi, tread.phi, config_.terms.contact_lead);
+    const ContactFrame c = contact_frame(f, side, w, config_.terms.contact_lead);
     const Vector3d pxn = c.p.cross(c.n);
     Eigen::VectorXd d = Eigen::VectorXd::Zero(nq);
     d.head(4) << c.n.y(), c.n.z(), pxn.dot(f.e1), pxn.dot(f.e3p);
