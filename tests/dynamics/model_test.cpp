@@ -184,6 +184,38 @@ class RigidOnly final : public GeometrySource {
   std::shared_ptr<const GeometrySource> g_;
 };
 
+// A geometry whose per-side solve reports failure: on flexible rails the evaluation fails (the integrator then
+// retries with a smaller step) instead of going on with an unsolved constraint; rigid rails do not use it.
+class PerSideSolveFails final : public GeometrySource {
+ public:
+  void at(double y, double psi, ConstraintGeometry& out) const override { cone_.at(y, psi, out); }
+  void at_relative(double uL, double uR, double psi, RelativeConstraint& out, int fixed_side,
+                   double fixed_y) const override {
+    GeometrySource::at_relative(uL, uR, psi, out, fixed_side, fixed_y);
+    out.converged = false;
+  }
+  GeometryLimits limits() const override { return {}; }
+  double nominal_radius() const override { return r0; }
+
+ private:
+  test::ConeOnKnifeEdges cone_{lambda, r0, a0};
+};
+
+TEST(WheelsetModel, AnUnsolvedPerSideConstraintFailsTheEvaluation) {
+  ModelConfig c = table1(20);
+  const auto geometry = std::make_shared<PerSideSolveFails>();
+  std::vector<double> x(9, 0.0), dx(9);
+  x[kY] = 0.002;
+  Evaluation e;
+  double N[3] = {4e4, 4e4, 0};
+  EXPECT_TRUE(WheelsetModel(c, geometry).evaluate(0, x.data(), dx.data(), e, N));
+  c.rails.flexible = true;
+  c.rails.mass = 200;
+  c.rails.stiffness = 2e7;
+  EXPECT_FALSE(WheelsetModel(c, geometry).evaluate(0, x.data(), dx.data(), e, N));
+  EXPECT_FALSE(e.converged);
+}
+
 TEST(WheelsetModel, FrictionlessWheelsetOnFlexibleRailsConservesEnergy) {
   // The exact constraint of each wheel on its own rail: conserved to the integrator's tolerance (measured 1e-7).
   EXPECT_LT(flexible_energy_drift(cone()), 1e-6);

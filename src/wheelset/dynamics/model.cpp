@@ -379,13 +379,20 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   // the flange contact from the flange side.
   RelativeConstraint& g = e.g;
   WheelContact extra{};
+  bool geometry_ok = true;
   if (locked) {
     RelativeConstraint flange_side;
     locked_constraint(k2, u, psi, g, flange_side);
     extra = g.wheel[k2];                       // the tread contact of wheel k2
     g.wheel[k2] = flange_side.wheel[k2];       // its flange contact
+    geometry_ok = flange_side.converged;
   } else {
     constraint(u, psi, g);
+  }
+  if (!geometry_ok || !g.converged) {  // a per-side solve of flexible rails failed: the evaluation fails
+    e.converged = false;
+    e.iterations = 0;
+    return false;
   }
   const double z = g.z, phi = g.phi;
   double zd = 0, phid = 0, Qz = 0, Qphi = 0;
