@@ -69,6 +69,13 @@ TEST(CaseFile, UnknownKeyAndWrongTypeAreErrors) {
   EXPECT_NE(m.find("must be a number in kg"), std::string::npos) << m;
 }
 
+TEST(CaseFile, AnImpulseFreeJumpNeedsSingleContact) {
+  const std::string m = error_of(kGood, {"contact.two_point=true", "contact.jump_impact=false"});
+  EXPECT_NE(m.find("contact.jump_impact"), std::string::npos) << m;
+  EXPECT_NE(m.find("two_point = false"), std::string::npos) << m;
+  EXPECT_EQ(error_of(kGood, {"contact.two_point=false", "contact.jump_impact=false"}), "");
+}
+
 TEST(CaseFile, MissingSpeedIsRequiredAndOverridesApply) {
   const std::string m = error_of(replace(kGood, "speed = 30.0\n", ""));
   EXPECT_NE(m.find("simulation.speed"), std::string::npos) << m;

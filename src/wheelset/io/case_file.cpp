@@ -26,6 +26,8 @@ void read_contact(Section& s, dynamics::ContactModel& c) {
   c.elastic = contact::Elastic::from_G_nu(G, nu);
   c.two_point = s.boolean("two_point", c.two_point);
   c.jump_impact = s.boolean("jump_impact", c.jump_impact);
+  if (!c.jump_impact && c.two_point)
+    s.fail("jump_impact", "false needs two_point = false (two-point contact is entered by a plastic strike)");
   c.spin_moment = s.boolean("spin_moment", c.spin_moment);
   c.normal_tolerance = s.positive("normal_tolerance", "-", c.normal_tolerance);
   c.max_iterations = static_cast<int>(s.integer("max_iterations", c.max_iterations));

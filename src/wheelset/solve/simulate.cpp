@@ -172,10 +172,8 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
       if (std::abs(miss) < 1e-13) break;
     }
   };
-  auto place = [&](int k, double side) {
-    place_at(k, k == 0 ? lim.flange_onset_left : lim.flange_onset_right, side);
-  };
-  auto lim_jump = [&](int k) { return k == 0 ? lim.flange_onset_left : lim.flange_onset_right; };
+  auto flange_onset = [&](int k) { return k == 0 ? lim.flange_onset_left : lim.flange_onset_right; };
+  auto place = [&](int k, double side) { place_at(k, flange_onset(k), side); };
   // Wheel k moving outwards relative to its rail (towards its flange).
   auto outward = [&](int k) {
     const double s = k == 0 ? 1.0 : -1.0;
@@ -184,12 +182,12 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
   };
   // Crossing a jump without impulse: the contact moves to the side it is heading for, the velocities stay; the
   // kinetic energy changes with the constraint velocities (counted in impact_energy, negative when gained).
-  auto cross_without_impulse = [&](int k, double yj) {
+  auto cross_without_impulse = [&](int k, double yj, double t) {
     Evaluation before, after;
     place_at(k, yj, outward(k) ? -1.0 : +1.0);
-    const bool ok_before = ode.eval(0, x.data(), dx.data(), before);
+    const bool ok_before = ode.eval(t, x.data(), dx.data(), before);
     place_at(k, yj, outward(k) ? +1.0 : -1.0);
-    const bool ok_after = ode.eval(0, x.data(), dx.data(), after);
+    const bool ok_after = ode.eval(t, x.data(), dx.data(), after);
     if (ok_before && ok_after) res.impact_energy += before.energy - after.energy;
   };
   // The contact of wheel k jumps (tread <-> flange): plastic impact, then two-point contact if it holds.
@@ -198,7 +196,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     const char* wheel = k == 0 ? "left" : "right";
     if (!model.config().contact.jump_impact) {  // (the caller records flange_contact_begin)
       if (!outward(k)) res.events.push_back({t, "flange_contact_end", wheel});
-      cross_without_impulse(k, lim_jump(k));
+      cross_without_impulse(k, flange_onset(k), t);
       return;
     }
     place(k, 0.0);
@@ -283,7 +281,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
             jumped = true;
             ++res.tread_jumps;
             if (!model.config().contact.jump_impact) {
-              cross_without_impulse(w, yj);
+              cross_without_impulse(w, yj, t);
               continue;
             }
             place_at(w, yj, 0.0);
