@@ -57,22 +57,18 @@ std::string data_dir() { return WHEELSET_SOURCE_DIR "/data/profiles"; }
 
 bool pre_inclined(const std::string& name) { return name == "uic60-1in40" || name == "en15302-a"; }
 
-/// The built-in wheels (also accepted as a case file's wheel values, beside those of docs/cases.md).
-std::optional<profile::Profile> builtin_wheel(const std::string& v) {
-  if (v == "s1002") return profile::s1002_wheel();
-  if (v == "aar-1in20") return profile::aar_1in20_wheel();
+/// The command's built-in wheels beyond those of docs/cases.md (io::builtin_wheel), also accepted as a case file's
+/// wheel values here.
+std::optional<profile::Profile> extra_wheel(const std::string& v) {
   if (v.rfind("cone:", 0) == 0) return profile::cone_wheel(std::stod(v.substr(5)));
-  if (v == "cone-1in20") return profile::cone_wheel(0.05);
-  if (v == "cone-1in40") return profile::cone_wheel(0.025);
   if (v.size() == 9 && v.rfind("en15302-", 0) == 0)  // en15302-a, -b, -h, -i
     return profile::read_profile(data_dir() + fmt::format("/wheel_EN15302_ref{}.txt", static_cast<char>(std::toupper(static_cast<unsigned char>(v[8])))));
   return std::nullopt;
 }
 
-/// The built-in rails (also accepted as a case file's rail values, beside those of docs/cases.md).
-std::optional<profile::Profile> builtin_rail(const std::string& v) {
-  if (v == "136re") return profile::arema_136re_rail();
-  if (v == "132re") return profile::arema_132re_rail();
+/// The command's built-in rails beyond those of docs/cases.md (io::builtin_rail), also accepted as a case file's
+/// rail values here.
+std::optional<profile::Profile> extra_rail(const std::string& v) {
   if (v == "knife-edge") return profile::knife_edge_rail();
   if (v == "uic60-1in40") return profile::read_profile(data_dir() + "/rail_UIC60_MBench_v3_canted_1in40.txt");
   if (v == "en15302-a") return profile::read_profile(data_dir() + "/rail_EN15302_refA.txt");
@@ -91,7 +87,8 @@ profile::ReadOptions read_options(const FileOptions& f, profile::ProfileKind kin
 }
 
 profile::Profile wheel_profile(const std::string& v, const FileOptions& f) {
-  if (auto p = builtin_wheel(v)) return std::move(*p);
+  if (auto p = io::builtin_wheel(v)) return std::move(*p);
+  if (auto p = extra_wheel(v)) return std::move(*p);
   if (!std::filesystem::exists(v))
     throw InputError(fmt::format("wheel '{}': neither a built-in wheel (s1002, aar-1in20, cone-1in20, cone-1in40, "
                                  "cone:<taper>, en15302-a/b/h/i) nor an existing file",
@@ -100,7 +97,8 @@ profile::Profile wheel_profile(const std::string& v, const FileOptions& f) {
 }
 
 profile::Profile rail_profile(const std::string& v, const FileOptions& f) {
-  if (auto p = builtin_rail(v)) return std::move(*p);
+  if (auto p = io::builtin_rail(v)) return std::move(*p);
+  if (auto p = extra_rail(v)) return std::move(*p);
   if (!std::filesystem::exists(v))
     throw InputError(fmt::format("rail '{}': neither a built-in rail (136re, 132re, uic60-1in40, en15302-a, "
                                  "knife-edge) nor an existing file",
@@ -139,8 +137,8 @@ Setup case_setup(const GeometryOptions& o) {
   if (!g) throw InputError(fmt::format("{}: no [geometry] section", o.case_file));
   io::Section& s = *g;
   io::ProfileLookup lookup;
-  lookup.wheel = builtin_wheel;
-  lookup.rail = builtin_rail;
+  lookup.wheel = extra_wheel;
+  lookup.rail = extra_rail;
   lookup.wheel_names = {"cone:<taper>", "en15302-a/b/h/i"};
   lookup.rail_names = {"uic60-1in40", "en15302-a", "knife-edge"};
   lookup.wheel_file = read_options(o.wheel_file, profile::ProfileKind::wheel);

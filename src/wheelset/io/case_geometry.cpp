@@ -29,10 +29,7 @@ std::vector<std::string> builtin_rails(const ProfileLookup& l) {
 }
 
 profile::Profile wheel_profile(Section& s, const std::string& key, const std::string& value, const ProfileLookup& l) {
-  if (value == "aar-1in20") return profile::aar_1in20_wheel();
-  if (value == "s1002") return profile::s1002_wheel();
-  if (value == "cone-1in20") return profile::cone_wheel(0.05);
-  if (value == "cone-1in40") return profile::cone_wheel(0.025);
+  if (auto p = builtin_wheel(value)) return std::move(*p);
   if (l.wheel)
     if (auto p = l.wheel(value)) return std::move(*p);
   const std::filesystem::path p = s.file_path(key);
@@ -45,8 +42,7 @@ profile::Profile wheel_profile(Section& s, const std::string& key, const std::st
 }
 
 profile::Profile rail_profile(Section& s, const std::string& key, const std::string& value, const ProfileLookup& l) {
-  if (value == "136re") return profile::arema_136re_rail();
-  if (value == "132re") return profile::arema_132re_rail();
+  if (auto p = builtin_rail(value)) return std::move(*p);
   if (l.rail)
     if (auto p = l.rail(value)) return std::move(*p);
   const std::filesystem::path p = s.file_path(key);
@@ -59,6 +55,20 @@ profile::Profile rail_profile(Section& s, const std::string& key, const std::str
 }
 
 }  // namespace
+
+std::optional<profile::Profile> builtin_wheel(const std::string& name) {
+  if (name == "aar-1in20") return profile::aar_1in20_wheel();
+  if (name == "s1002") return profile::s1002_wheel();
+  if (name == "cone-1in20") return profile::cone_wheel(0.05);
+  if (name == "cone-1in40") return profile::cone_wheel(0.025);
+  return std::nullopt;
+}
+
+std::optional<profile::Profile> builtin_rail(const std::string& name) {
+  if (name == "136re") return profile::arema_136re_rail();
+  if (name == "132re") return profile::arema_132re_rail();
+  return std::nullopt;
+}
 
 GeometryDescription read_geometry_description(Section& s, const ProfileLookup& lookup) {
   GeometryDescription d;

@@ -19,6 +19,11 @@ namespace wheelset::io {
 
 class Section;
 
+/// The built-in profiles of docs/cases.md (aar-1in20, s1002, cone-1in20, cone-1in40; 136re, 132re): the profile for
+/// a name, or nullopt when the name is not one of them.
+std::optional<profile::Profile> builtin_wheel(const std::string& name);
+std::optional<profile::Profile> builtin_rail(const std::string& name);
+
 /// How the profile keys (wheel, wheel_left, ..., rail_right) are resolved beyond the built-ins of docs/cases.md.
 /// A value is a built-in of docs/cases.md, else one of the extra names here, else a profile file (relative to the
 /// case file). The default resolves the built-ins and files only.
