@@ -7,6 +7,7 @@ add_executable(wheelset_cli
   cmd_stability.cpp
   cmd_steady.cpp
   cmd_limit_cycle.cpp
+  cmd_bifurcation.cpp
   ranges.cpp
   plot.cpp
 )

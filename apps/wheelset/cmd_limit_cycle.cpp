@@ -13,13 +13,22 @@
 #include "wheelset/core/error.hpp"
 #include "wheelset/io/atomic_file.hpp"
 #include "wheelset/io/case_file.hpp"
+#include "wheelset/io/run_output.hpp"
 
 namespace wheelset::cli {
+
+solve::SimulationOptions simulation_at(const io::Case& c, double speed, double distance) {
+  solve::SimulationOptions s = c.simulation;
+  if (distance > 0) s.end_time = distance / speed;
+  return s;
+}
+
 namespace {
 
 struct LimitCycleCliOptions {
   std::string case_file, speeds, initial_y, out;
   std::vector<std::string> set;
+  double distance = 0;
   int jobs = 0;
   bool json = false;
 };
@@ -29,6 +38,8 @@ void run(const LimitCycleCliOptions& o) {
   const std::vector<double> speeds = parse_values(o.speeds, "--speeds");
   const std::vector<double> y0s = parse_values(o.initial_y, "--initial-y");
   for (double v : speeds) require_positive(v, "--speeds value", "m/s");
+  if (o.distance < 0 || !std::isfinite(o.distance))
+    throw InputError(fmt::format("--distance must be a positive distance in m, got {}", o.distance));
   struct Job {
     double speed, y0;
     analysis::LimitCycleResult result;
@@ -49,7 +60,7 @@ void run(const LimitCycleCliOptions& o) {
         const dynamics::WheelsetModel m(cfg, c.geometry, c.track);
         solve::InitialState s0 = c.initial;
         s0.y = jobs[i].y0;
-        jobs[i].result = analysis::limit_cycle(m, s0, c.simulation);
+        jobs[i].result = analysis::limit_cycle(m, s0, simulation_at(c, jobs[i].speed, o.distance));
       } catch (...) {
         std::lock_guard lock(io_mutex);
         if (!error) error = std::current_exception();
@@ -68,27 +79,30 @@ void run(const LimitCycleCliOptions& o) {
   if (tty) fmt::print(stderr, "\n");
   if (error) std::rethrow_exception(error);
 
-  nlohmann::json list = nlohmann::json::array();
+  nlohmann::json list = nlohmann::json::array(), file = nlohmann::json::array();
   std::string csv = fmt::format("# wheelset limit cycles of {}\n", o.case_file);
-  csv += "speed [m/s],initial_y [m],outcome [-],amplitude [m],frequency [Hz],time [s]\n";
+  csv += "speed [m/s],initial_y [m],outcome [-],amplitude [m],amplitude_min [m],amplitude_max [m],frequency [Hz],"
+         "period_cycles [-],time [s],max_abs_y [m],max_LV [-],flange_strikes [-]\n";
   for (const Job& j : jobs) {
     const analysis::LimitCycleResult& r = j.result;
-    const std::string outcome(analysis::outcome_name(r.outcome));
-    list.push_back({{"speed", r.speed}, {"initial_y", r.initial_y}, {"outcome", outcome}, {"amplitude", r.amplitude},
-                    {"frequency", r.frequency}, {"time", r.time}, {"message", r.message}});
-    csv += fmt::format("{},{},{},{:.6g},{:.6g},{:.6g}\n", r.speed, r.initial_y, outcome, r.amplitude, r.frequency, r.time);
+    list.push_back(io::limit_cycle_json(r, false));
+    file.push_back(io::limit_cycle_json(r, true));
+    const analysis::CycleVerdict& v = r.verdict;
+    csv += fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{:.6g},{}\n", r.speed, r.initial_y,
+                       analysis::outcome_name(v.outcome), v.amplitude, v.amplitude_min, v.amplitude_max, v.frequency,
+                       v.period_cycles, r.time, r.max_abs_y, r.max_LV, r.flange_strikes);
   }
   if (!o.out.empty()) {
     io::write_file_atomic(std::filesystem::path(o.out) / "limit_cycles.csv", csv);
-    io::write_file_atomic(std::filesystem::path(o.out) / "limit_cycles.json", list.dump(2) + "\n");
+    io::write_file_atomic(std::filesystem::path(o.out) / "limit_cycles.json", file.dump(1) + "\n");
   }
   if (o.json) {
     fmt::print("{}\n", list.dump());
   } else {
     for (const auto& e : list)
-      fmt::print("V = {:6.2f} m/s, y0 = {:.4f} m: {:12s} amplitude {:.4f} m, {:.3f} Hz\n", e["speed"].get<double>(),
+      fmt::print("V = {:6.2f} m/s, y0 = {:.4f} m: {:12s} amplitude {:.4f} m, {:.3f} Hz ({})\n", e["speed"].get<double>(),
                  e["initial_y"].get<double>(), e["outcome"].get<std::string>(), e["amplitude"].get<double>(),
-                 e["frequency"].get<double>());
+                 e["frequency"].get<double>(), e["message"].get<std::string>());
   }
 }
 
@@ -101,9 +115,11 @@ void register_limit_cycle(CLI::App& app) {
   c->add_option("--speeds", o->speeds, "speeds a,b,c or FROM:TO:N [m/s]")->required();
   c->add_option("--initial-y", o->initial_y, "initial lateral offsets a,b,c [m]")->required();
   c->add_option("--out", o->out, "directory for limit_cycles.csv and limit_cycles.json");
+  c->add_option("--distance", o->distance, "distance to run at each speed [m]: end time = distance / speed "
+                 "(default: the case's end time)");
   c->add_option("--jobs", o->jobs, "parallel runs (default: the number of cores)");
   c->add_option("--set", o->set, "override a case-file key (repeatable)");
-  c->add_flag("--json", o->json, "print a JSON list of {speed, initial_y, outcome, amplitude, frequency}");
+  c->add_flag("--json", o->json, "print a JSON list of {speed, initial_y, outcome, amplitude, frequency, ...}");
   c->callback([o] { run(*o); });
 }
 

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 
+#include "wheelset/io/case_file.hpp"
+
 namespace wheelset::cli {
 
 /// Exit codes of the tool (documented in docs/cli.md).
@@ -26,6 +28,10 @@ void register_run(CLI::App& app, int& exit_code);
 void register_stability(CLI::App& app);
 void register_steady(CLI::App& app);
 void register_limit_cycle(CLI::App& app);
+void register_bifurcation(CLI::App& app);
+
+/// The case's simulation options at a speed; `distance` > 0 [m] sets the end time to distance / speed.
+solve::SimulationOptions simulation_at(const io::Case& c, double speed, double distance);
 
 /// Runs scripts/<script> on a directory to draw its figures (python3-matplotlib); prints a warning and continues
 /// when the script or matplotlib is unavailable.

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   register_stability(app);
   register_steady(app);
   register_limit_cycle(app);
+  register_bifurcation(app);
 
   try {
     if (argc > 1 && argv[1][0] != '-') {

@@ -11,6 +11,7 @@ namespace wheelset::cli {
 
 namespace {
 double number(const std::string& s, const std::string& flag) {
+  if (s.empty()) throw InputError(fmt::format("{}: an empty value (expected a number)", flag));
   std::size_t used = 0;
   double v = 0;
   try {
@@ -38,7 +39,7 @@ std::vector<double> parse_values(const std::string& text, const std::string& fla
   }
   std::stringstream ss(text);
   for (std::string p; std::getline(ss, p, ',');) out.push_back(number(p, flag));
-  if (out.empty()) throw InputError(fmt::format("{}: no values given", flag));
+  if (out.empty() || text.back() == ',') throw InputError(fmt::format("{} '{}': expected a,b,c or FROM:TO:N", flag, text));
   return out;
 }
 

@@ -11,6 +11,8 @@ std::string_view outcome_name(CycleOutcome o) {
   switch (o) {
     case CycleOutcome::limit_cycle: return "limit_cycle";
     case CycleOutcome::decay: return "decay";
+    case CycleOutcome::growth: return "growth";
+    case CycleOutcome::irregular: return "irregular";
     case CycleOutcome::wheel_lift: return "wheel_lift";
     case CycleOutcome::wheel_climb: return "wheel_climb";
     case CycleOutcome::not_settled: return "not_settled";
@@ -19,50 +21,219 @@ std::string_view outcome_name(CycleOutcome o) {
   return "?";
 }
 
-void CycleDetector::add(double t, double y) {
-  if (decided()) return;
-  cur_max_ = std::max(cur_max_, y);
-  cur_min_ = std::min(cur_min_, y);
-  // A cycle ends at each zero up-crossing of y (about the centred position).
-  if (n_ > 0 && y_prev_ < 0 && y >= 0) {
-    up_.push_back(t_prev_ + (t - t_prev_) * (-y_prev_) / (y - y_prev_));
-    if (up_.size() >= 2) {
-      max_.push_back(cur_max_);
-      min_.push_back(cur_min_);
+bool sustained(CycleOutcome o) {
+  return o == CycleOutcome::limit_cycle || o == CycleOutcome::growth || o == CycleOutcome::irregular ||
+         o == CycleOutcome::not_settled;
+}
+
+namespace {
+
+// The cubic Hermite interpolant through (0, y0, h d0) and (1, y1, h d1) at s in [0, 1], and its derivative.
+struct Hermite {
+  double y0, y1, m0, m1;  // m = h y'
+  double value(double s) const {
+    const double s2 = s * s, s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * y0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * y1 + (s3 - s2) * m1;
+  }
+  double slope(double s) const {
+    const double s2 = s * s;
+    return (6 * s2 - 6 * s) * (y0 - y1) + (3 * s2 - 4 * s + 1) * m0 + (3 * s2 - 2 * s) * m1;
+  }
+};
+
+// A root of f on [0, 1] where f(0) and f(1) differ in sign (bisection: called once per peak or crossing).
+template <class F>
+double bisect(F f) {
+  double a = 0, b = 1;
+  const bool fa_negative = f(0.0) < 0;
+  for (int i = 0; i < 60; ++i) {
+    const double m = 0.5 * (a + b);
+    ((f(m) < 0) == fa_negative ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
+double spread(const std::vector<double>& v) {
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return *hi - *lo;
+}
+
+}  // namespace
+
+bool CycleDetector::add(double t, double y, double yd) {
+  recent_abs_ = std::max(recent_abs_, std::abs(y));
+  if (n_++ == 0 || t <= t0_) {  // the first point, or the same time again (after an event's change of state)
+    if (n_ == 1) {
+      seek_max_ = yd >= 0;
+      cand_ = y;
+      cand_t_ = t;
+    } else if (seek_max_ ? y > cand_ : y < cand_) {
+      cand_ = y;
+      cand_t_ = t;
     }
-    cur_max_ = -1e300;
-    cur_min_ = 1e300;
+    t0_ = t, y0_ = y, d0_ = yd;
+    return false;
   }
-  y_prev_ = y;
-  t_prev_ = t;
-  ++n_;
-  const std::size_t k = max_.size();
-  if (k >= 1) {
-    amplitude_ = 0.5 * (max_.back() - min_.back());
-    frequency_ = 1.0 / (up_.back() - up_[up_.size() - 2]);
-    time_ = t;
+  const double h = t - t0_;
+  const Hermite c{y0_, y, h * d0_, h * yd};
+  // The extreme value of this interval on the current swing: its end, or a turning point inside it.
+  double ext = y, ext_t = t;
+  if (seek_max_ ? (d0_ > 0 && yd <= 0) : (d0_ < 0 && yd >= 0)) {
+    const double s = bisect([&](double u) { return c.slope(u); });
+    const double v = c.value(s);
+    if (seek_max_ ? v > ext : v < ext) ext = v, ext_t = t0_ + s * h;
   }
-  // Decay: the last complete cycle (or, without oscillation, the displacement itself) is below the threshold.
-  if (t > opt_.min_time && (k >= 1 ? amplitude_ : std::abs(y)) < opt_.decay_amplitude) {
-    outcome_ = CycleOutcome::decay;
-    time_ = t;
-    return;
-  }
-  const auto c = static_cast<std::size_t>(opt_.cycles);
-  if (k >= c + 1 && t > opt_.min_time) {
-    double amin = 1e300, amax = 0, pmin = 1e300, pmax = 0;
-    for (std::size_t i = k - c; i < k; ++i) {
-      const double a = 0.5 * (max_[i] - min_[i]);
-      const double p = up_[i + 1] - up_[i];
-      amin = std::min(amin, a);
-      amax = std::max(amax, a);
-      pmin = std::min(pmin, p);
-      pmax = std::max(pmax, p);
-    }
-    if (amax - amin <= opt_.tolerance * amax && pmax - pmin <= opt_.tolerance * pmax) {
-      outcome_ = CycleOutcome::limit_cycle;
+  if (seek_max_ ? ext > cand_ : ext < cand_) cand_ = ext, cand_t_ = ext_t;
+  // A swing ends when the motion has turned back by the hysteresis.
+  if (seek_max_ && y < cand_ - opt_.hysteresis) {
+    last_max_ = cand_;
+    have_max_ = true;
+    seek_max_ = false;
+    cand_ = y, cand_t_ = t;
+  } else if (!seek_max_ && y > cand_ + opt_.hysteresis) {
+    last_min_ = cand_;
+    have_min_ = true;
+    seek_max_ = true;
+    cand_ = y, cand_t_ = t;
+    if (have_max_) {
+      midline_ = 0.5 * (last_max_ + last_min_);
+      armed_ = true;
     }
   }
+  bool completed = false;
+  if (armed_ && y0_ < midline_ && y >= midline_) {
+    const double s = bisect([&](double u) { return c.value(u) - midline_; });
+    const double tc = t0_ + s * h;
+    armed_ = false;
+    if (last_cross_ >= 0) {
+      cycles_.push_back({tc, 0.5 * (last_max_ - last_min_), midline_, tc - last_cross_});
+      completed = true;
+      recent_abs_ = std::abs(y);
+    }
+    last_cross_ = tc;
+  }
+  t0_ = t, y0_ = y, d0_ = yd;
+  if (completed && !decided_) check();
+  return completed;
+}
+
+// The limit cycle that closes after p oscillations, if the last cycles show one (outcome not_settled otherwise):
+// for each of its p phases, the last `repeats` + 1 cycles of that phase agree in amplitude, period and offset to
+// the tolerance (relative to the largest amplitude and period).
+CycleVerdict CycleDetector::repeating(int p) const {
+  CycleVerdict v;
+  const auto n = static_cast<int>(cycles_.size());
+  const int need = p * (opt_.repeats + 1);
+  if (n < need || cycles_.back().t < opt_.min_time) return v;
+  double a_max = 0, t_max = 0, a_sum = 0, t_sum = 0, a_lo = 1e300, a_hi = 0;
+  for (int k = n - need; k < n; ++k) {
+    a_max = std::max(a_max, cycles_[static_cast<std::size_t>(k)].amplitude);
+    t_max = std::max(t_max, cycles_[static_cast<std::size_t>(k)].period);
+  }
+  if (a_max < opt_.decay_amplitude) return v;
+  for (int r = 0; r < p; ++r) {
+    std::vector<double> a, T, c;
+    for (int i = 0; i <= opt_.repeats; ++i) {
+      const Cycle& cy = cycles_[static_cast<std::size_t>(n - 1 - r - p * i)];
+      a.push_back(cy.amplitude);
+      T.push_back(cy.period);
+      c.push_back(cy.offset);
+    }
+    if (spread(a) > opt_.tolerance * a_max || spread(T) > opt_.tolerance * t_max ||
+        spread(c) > opt_.tolerance * a_max)
+      return v;
+  }
+  for (int k = n - p; k < n; ++k) {
+    const Cycle& cy = cycles_[static_cast<std::size_t>(k)];
+    a_sum += cy.amplitude;
+    t_sum += cy.period;
+    a_lo = std::min(a_lo, cy.amplitude);
+    a_hi = std::max(a_hi, cy.amplitude);
+  }
+  v.outcome = CycleOutcome::limit_cycle;
+  v.amplitude = a_sum / p;
+  v.amplitude_min = a_lo;
+  v.amplitude_max = a_hi;
+  v.frequency = p / t_sum;
+  v.period_cycles = p;
+  v.message = fmt::format("{} repeats {} times: amplitude, period and offset agree within {:g} %",
+                          p == 1 ? std::string("the cycle") : fmt::format("a {}-oscillation cycle", p), opt_.repeats,
+                          100 * opt_.tolerance);
+  return v;
+}
+
+void CycleDetector::check() {
+  for (int p = 1; p <= opt_.max_period_cycles; ++p) {
+    CycleVerdict v = repeating(p);
+    if (v.outcome == CycleOutcome::limit_cycle) {
+      verdict_ = std::move(v);
+      decided_ = true;
+      return;
+    }
+  }
+  // Decay: the amplitude fell in each of the last `repeats` cycles and is now below the threshold.
+  const auto n = static_cast<int>(cycles_.size());
+  if (n < opt_.repeats + 1 || cycles_.back().t < opt_.min_time) return;
+  const Cycle& last = cycles_.back();
+  if (last.amplitude >= opt_.decay_amplitude) return;
+  for (int k = n - opt_.repeats; k < n; ++k)
+    if (cycles_[static_cast<std::size_t>(k)].amplitude >= cycles_[static_cast<std::size_t>(k - 1)].amplitude) return;
+  verdict_.outcome = CycleOutcome::decay;
+  verdict_.amplitude = last.amplitude;
+  verdict_.frequency = 1.0 / last.period;
+  verdict_.message = fmt::format("the amplitude fell in each of the last {} cycles to {:.3g} m, below {:g} m",
+                                 opt_.repeats, last.amplitude, opt_.decay_amplitude);
+  decided_ = true;
+}
+
+CycleVerdict CycleDetector::verdict() const {
+  if (decided_) return verdict_;
+  CycleVerdict v;
+  std::vector<const Cycle*> late;  // the cycles that end after min_time
+  for (const Cycle& c : cycles_)
+    if (c.t >= opt_.min_time) late.push_back(&c);
+  if (cycles_.empty()) {
+    if (n_ > 0 && recent_abs_ < opt_.decay_amplitude) {
+      v.outcome = CycleOutcome::decay;
+      v.message = fmt::format("no oscillation, and |y| stayed below {:g} m", opt_.decay_amplitude);
+    } else {
+      v.message = "no complete oscillation";
+    }
+    return v;
+  }
+  const Cycle& last = cycles_.back();
+  v.amplitude = last.amplitude;
+  v.frequency = 1.0 / last.period;
+  v.amplitude_min = 1e300;
+  for (const Cycle* c : late) {
+    v.amplitude_min = std::min(v.amplitude_min, c->amplitude);
+    v.amplitude_max = std::max(v.amplitude_max, c->amplitude);
+  }
+  if (late.empty()) v.amplitude_min = v.amplitude_max = last.amplitude;
+  const auto n = static_cast<int>(cycles_.size());
+  auto monotone = [&](int sign) {  // the amplitude rose (+1) or fell (-1) in each of the last `repeats` cycles
+    if (n < opt_.repeats + 1) return false;
+    for (int k = n - opt_.repeats; k < n; ++k)
+      if (sign * (cycles_[static_cast<std::size_t>(k)].amplitude - cycles_[static_cast<std::size_t>(k - 1)].amplitude) <= 0)
+        return false;
+    return true;
+  };
+  if (monotone(+1)) {
+    v.outcome = CycleOutcome::growth;
+    v.message = fmt::format("the amplitude rose in each of the last {} cycles, to {:.4g} m", opt_.repeats, last.amplitude);
+  } else if (monotone(-1)) {
+    v.message = fmt::format("still decaying: the amplitude fell in each of the last {} cycles, to {:.4g} m (decay "
+                            "below {:g} m)", opt_.repeats, last.amplitude, opt_.decay_amplitude);
+  } else if (static_cast<int>(late.size()) >= opt_.irregular_cycles) {
+    v.outcome = CycleOutcome::irregular;
+    v.message = fmt::format("{} cycles after {:g} s neither repeat (within {:g} %, up to {} oscillations) nor rise "
+                            "or fall steadily: amplitudes {:.4g} to {:.4g} m", late.size(), opt_.min_time,
+                            100 * opt_.tolerance, opt_.max_period_cycles, v.amplitude_min, v.amplitude_max);
+  } else {
+    v.message = fmt::format("{} cycles after {:g} s: too few to classify (irregular needs {})", late.size(),
+                            opt_.min_time, opt_.irregular_cycles);
+  }
+  return v;
 }
 
 LimitCycleResult limit_cycle(const dynamics::WheelsetModel& model, const solve::InitialState& initial,
@@ -71,48 +242,49 @@ LimitCycleResult limit_cycle(const dynamics::WheelsetModel& model, const solve::
   r.speed = model.config().speed;
   r.initial_y = initial.y;
   CycleDetector det(options);
-  // Stop the integration as soon as the detector decides, by ending the run at that time.
-  struct Decided {};
-  double y_max = 0;
-  solve::SimulationResult sim;
-  try {
-    sim = solve::simulate(model, initial, simulation, [&](const solve::Sample& s) {
-      y_max = std::max(y_max, std::abs(s.x[dynamics::kY]));
-      det.add(s.t, s.x[dynamics::kY]);
-      if (det.decided()) throw Decided{};
-    });
-  } catch (const Decided&) {
-    r.outcome = det.outcome();
-    r.amplitude = det.amplitude();
-    r.frequency = det.outcome() == CycleOutcome::decay ? 0.0 : det.frequency();
-    r.time = det.time();
-    r.message = r.outcome == CycleOutcome::limit_cycle
-                    ? fmt::format("amplitude and period steady within {:.1f}% over {} cycles", 100 * options.tolerance,
-                                  options.cycles)
-                    : "the oscillation decayed";
-    return r;
-  }
+  const solve::SimulationResult sim = solve::simulate(
+      model, initial, simulation, [](const solve::Sample&) {},
+      [&](double t, const double* x, const dynamics::Evaluation& e) -> std::optional<std::string> {
+        if (det.add(t, x[dynamics::kY], x[dynamics::kYd]) && e.mode == dynamics::ContactMode::single) {
+          r.section = {x[dynamics::kY], x[dynamics::kYd], x[dynamics::kPsi], x[dynamics::kPsid], x[dynamics::kBeta]};
+          r.has_section = true;  // (flexible rails: the next run starts with its rails at rest)
+        }
+        if (det.decided()) return det.verdict().message;
+        return std::nullopt;
+      });
   r.time = sim.t_end;
-  r.frequency = det.frequency();
-  switch (sim.termination) {
-    case solve::Termination::wheel_lift:
-      r.outcome = CycleOutcome::wheel_lift;
-      r.amplitude = y_max;
-      break;
-    case solve::Termination::wheel_climb:
-      r.outcome = CycleOutcome::wheel_climb;
-      r.amplitude = y_max;
-      break;
-    case solve::Termination::end_time:
-      r.outcome = CycleOutcome::not_settled;
-      r.amplitude = det.amplitude();
-      break;
-    default:
-      r.outcome = CycleOutcome::failure;
-      r.amplitude = y_max;
-  }
+  r.max_abs_y = sim.max_abs_y;
+  r.max_LV = std::max(sim.max_LV[0], sim.max_LV[1]);
+  for (const solve::EventRecord& ev : sim.events) r.flange_strikes += ev.kind == "flange_contact_begin";
   r.message = sim.message;
+  r.cycles = det.cycles();
+  r.verdict = det.verdict();
+  switch (sim.termination) {
+    case solve::Termination::wheel_lift: r.verdict.outcome = CycleOutcome::wheel_lift; break;
+    case solve::Termination::wheel_climb: r.verdict.outcome = CycleOutcome::wheel_climb; break;
+    case solve::Termination::integrator_failure:
+    case solve::Termination::model_failure: r.verdict.outcome = CycleOutcome::failure; break;
+    case solve::Termination::end_time:
+    case solve::Termination::monitor: break;
+  }
+  if (!sustained(r.verdict.outcome) && r.verdict.outcome != CycleOutcome::decay) r.verdict.message = sim.message;
   return r;
+}
+
+std::vector<LimitCycleResult> follow_attractor(
+    const std::function<dynamics::WheelsetModel(double)>& model_at, const std::vector<double>& speeds,
+    const solve::InitialState& initial, const std::function<solve::SimulationOptions(double)>& simulation_at,
+    const LimitCycleOptions& options) {
+  std::vector<LimitCycleResult> branch;
+  solve::InitialState start = initial;
+  for (double v : speeds) {
+    const dynamics::WheelsetModel model = model_at(v);
+    branch.push_back(limit_cycle(model, start, simulation_at(v), options));
+    const LimitCycleResult& r = branch.back();
+    if (!sustained(r.verdict.outcome) || !r.has_section) break;
+    start = r.section;
+  }
+  return branch;
 }
 
 }  // namespace wheelset::analysis

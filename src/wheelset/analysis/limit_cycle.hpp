@@ -1,9 +1,11 @@
 #pragma once
-// Limit cycles from time simulation (spec §0.3 item 16): run the non-linear model from an initial lateral offset
-// and classify what the motion does: settles on a limit cycle (peak amplitude and period steady to a tolerance
-// over several cycles), decays, ends in wheel lift or wheel climb, or has not settled by the end time.
+// What the lateral motion does (docs/model.md §11): run the non-linear model from an initial state and classify
+// the motion from its successive cycles: a limit cycle (amplitude, period and offset repeat over several cycles,
+// possibly after 2 or 3 cycles: period doubling), decay (the amplitude has fallen below a threshold and kept
+// falling), growth, irregular (bounded, not repeating), a derailment outcome from the run's events, or not settled.
+// A run stops early only once its class is certain (limit cycle or decay), through the simulator's monitor.
 
-#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,50 +14,99 @@
 
 namespace wheelset::analysis {
 
-enum class CycleOutcome { limit_cycle, decay, wheel_lift, wheel_climb, not_settled, failure };
+enum class CycleOutcome { limit_cycle, decay, growth, irregular, wheel_lift, wheel_climb, not_settled, failure };
 std::string_view outcome_name(CycleOutcome o);
 
+/// Every threshold of the classification. The defaults are the ones the CLI and the studies use.
 struct LimitCycleOptions {
-  int cycles = 4;                  ///< consecutive cycles whose amplitude and period must agree
-  double tolerance = 0.01;         ///< relative agreement of amplitude and period [-]
-  double decay_amplitude = 1e-5;   ///< below this amplitude [m] the motion has decayed
-  double min_time = 1.0;           ///< do not declare a limit cycle before this time [s] (transients)
+  int repeats = 4;               ///< a limit cycle repeats this many times; decay and growth hold over as many cycles
+  int max_period_cycles = 3;     ///< a limit cycle may close after 1, 2 or up to this many oscillations
+  double tolerance = 2e-3;       ///< relative agreement of amplitude, period and offset of repeating cycles [-]
+  double decay_amplitude = 1e-5; ///< amplitude below which a falling motion has decayed [m]
+  double hysteresis = 1e-6;      ///< a peak counts once the motion has turned back by this much [m]
+  double min_time = 1.0;         ///< no verdict from the cycles that end before this time [s] (transients)
+  int irregular_cycles = 8;      ///< cycles after min_time without repetition or trend that make the motion irregular
 };
 
-struct LimitCycleResult {
-  double speed = 0;               ///< [m/s]
-  double initial_y = 0;           ///< [m]
+/// One oscillation of y, from one upward crossing of its midline to the next.
+struct Cycle {
+  double t = 0;          ///< time of the upward midline crossing that ends it [s]
+  double amplitude = 0;  ///< half the distance between its maximum and its minimum [m]
+  double offset = 0;     ///< midline: the mean of its maximum and minimum [m]
+  double period = 0;     ///< time since the previous crossing [s] (0 for the first)
+};
+
+/// The classification of a motion.
+struct CycleVerdict {
   CycleOutcome outcome = CycleOutcome::not_settled;
-  double amplitude = 0;           ///< half peak-to-peak of y over the last cycle [m] (at the event for lift/climb)
-  double frequency = 0;           ///< [Hz] from the last periods (0 if none)
-  double time = 0;                ///< time at which the outcome was decided [s]
-  std::string message;
+  double amplitude = 0;      ///< limit cycle: mean amplitude of its oscillations; otherwise the last cycle's [m]
+  double amplitude_min = 0;  ///< smallest and largest cycle amplitude after min_time (limit cycle: of the
+  double amplitude_max = 0;  ///< repeating cycles) [m]
+  double frequency = 0;      ///< [Hz] of the oscillations (limit cycle: their mean; otherwise the last cycle's)
+  int period_cycles = 0;     ///< limit cycle: after how many oscillations it repeats (1 simple, 2 period doubling)
+  std::string message;       ///< the reason, with the thresholds
 };
 
-/// Runs one case until the outcome is decided or `simulation.end_time`.
-LimitCycleResult limit_cycle(const dynamics::WheelsetModel& model, const solve::InitialState& initial,
-                             const solve::SimulationOptions& simulation, const LimitCycleOptions& options = {});
-
-/// Detector over a sampled y(t), exposed for tests: feed samples; decided() once settled or decayed.
+/// Classifies a motion from the points of y(t), y'(t) fed in time order (every accepted step suffices: peaks and
+/// crossings are located on the cubic Hermite interpolant between points).
 class CycleDetector {
  public:
   explicit CycleDetector(const LimitCycleOptions& o) : opt_(o) {}
-  void add(double t, double y);
-  bool decided() const { return outcome_ == CycleOutcome::limit_cycle || outcome_ == CycleOutcome::decay; }
-  CycleOutcome outcome() const { return outcome_; }
-  double amplitude() const { return amplitude_; }
-  double frequency() const { return frequency_; }
-  double time() const { return time_; }
+  /// Feeds one point; returns true when it completes a cycle.
+  bool add(double t, double y, double yd);
+  /// True once the class is certain (limit cycle or decay): the run may stop.
+  bool decided() const { return decided_; }
+  /// The decided class, or else what the motion is if the run ends here.
+  CycleVerdict verdict() const;
+  const std::vector<Cycle>& cycles() const { return cycles_; }
 
  private:
+  void check();
+  CycleVerdict repeating(int p) const;
   LimitCycleOptions opt_;
-  double t_prev_ = 0, y_prev_ = 0;
   int n_ = 0;
-  std::vector<double> up_;         // zero up-crossing times
-  std::vector<double> max_, min_;  // peak values between crossings
-  double cur_max_ = -1e300, cur_min_ = 1e300;
-  CycleOutcome outcome_ = CycleOutcome::not_settled;
-  double amplitude_ = 0, frequency_ = 0, time_ = 0;
+  double t0_ = 0, y0_ = 0, d0_ = 0;  // the previous point
+  bool seek_max_ = true;             // direction of the current swing
+  double cand_ = 0, cand_t_ = 0;     // extreme value of the current swing so far
+  bool have_max_ = false, have_min_ = false;
+  double last_max_ = 0, last_min_ = 0;
+  bool armed_ = false;               // a minimum is confirmed: waiting for the upward midline crossing
+  double midline_ = 0, last_cross_ = -1;
+  double recent_abs_ = 0;            // largest |y| since the last cycle (or the start)
+  std::vector<Cycle> cycles_;
+  bool decided_ = false;
+  CycleVerdict verdict_;
 };
+
+struct LimitCycleResult {
+  double speed = 0;        ///< [m/s]
+  double initial_y = 0;    ///< [m]
+  CycleVerdict verdict;
+  double time = 0;         ///< time at which the run stopped [s]
+  double max_abs_y = 0;    ///< over the whole run [m]
+  double max_LV = 0;       ///< over the whole run, both wheels [-]
+  int flange_strikes = 0;  ///< flange contacts that began
+  std::string message;     ///< the simulation's own end (termination message)
+  std::vector<Cycle> cycles;
+  /// The state at the last upward midline crossing (on the tread, single contact): a start for the next speed of
+  /// a continuation. Empty if the motion never crossed.
+  solve::InitialState section;
+  bool has_section = false;
+};
+
+/// Runs one case until its class is certain or `simulation.end_time`.
+LimitCycleResult limit_cycle(const dynamics::WheelsetModel& model, const solve::InitialState& initial,
+                             const solve::SimulationOptions& simulation, const LimitCycleOptions& options = {});
+
+/// Follows the attractor in speed (a bifurcation diagram): the first speed from `initial`, each next one from the
+/// previous run's section state. The branch ends after the first run whose motion is not sustained (decay,
+/// derailment or a failure). `model_at(speed)` builds the model at a speed.
+std::vector<LimitCycleResult> follow_attractor(
+    const std::function<dynamics::WheelsetModel(double speed)>& model_at, const std::vector<double>& speeds,
+    const solve::InitialState& initial, const std::function<solve::SimulationOptions(double speed)>& simulation_at,
+    const LimitCycleOptions& options = {});
+
+/// Whether a motion is sustained (a limit cycle, growth, irregular or unsettled motion; not decay or derailment).
+bool sustained(CycleOutcome o);
 
 }  // namespace wheelset::analysis

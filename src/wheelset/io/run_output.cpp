@@ -71,4 +71,28 @@ nlohmann::json summary_json(const WheelsetModel& model, const solve::SimulationR
   };
 }
 
+nlohmann::json limit_cycle_json(const analysis::LimitCycleResult& r, bool with_cycles) {
+  const analysis::CycleVerdict& v = r.verdict;
+  nlohmann::json j = {{"speed", r.speed},
+                      {"initial_y", r.initial_y},
+                      {"outcome", std::string(analysis::outcome_name(v.outcome))},
+                      {"amplitude", v.amplitude},
+                      {"amplitude_min", v.amplitude_min},
+                      {"amplitude_max", v.amplitude_max},
+                      {"frequency", v.frequency},
+                      {"period_cycles", v.period_cycles},
+                      {"time", r.time},
+                      {"max_abs_y", r.max_abs_y},
+                      {"max_LV", r.max_LV},
+                      {"flange_strikes", r.flange_strikes},
+                      {"message", v.message},
+                      {"termination_message", r.message}};
+  if (with_cycles) {
+    nlohmann::json cycles = nlohmann::json::array();
+    for (const analysis::Cycle& c : r.cycles) cycles.push_back({c.t, c.amplitude, c.offset, c.period});
+    j["cycles"] = std::move(cycles);  // [time [s], amplitude [m], offset [m], period [s]] per cycle
+  }
+  return j;
+}
+
 }  // namespace wheelset::io

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "wheelset/analysis/limit_cycle.hpp"
 #include "wheelset/solve/simulate.hpp"
 
 namespace wheelset::io {
@@ -18,5 +19,7 @@ void append_timeseries_row(std::string& csv, const dynamics::WheelsetModel& mode
 double flanging_nadal_limit(const dynamics::WheelsetModel& model, const dynamics::Evaluation& e);
 /// The summary of a run. `wall_seconds` is the measured wall time of the integration.
 nlohmann::json summary_json(const dynamics::WheelsetModel& model, const solve::SimulationResult& r, double wall_seconds);
+/// One classified run (limit-cycle and bifurcation commands); `with_cycles` adds its list of cycles.
+nlohmann::json limit_cycle_json(const analysis::LimitCycleResult& r, bool with_cycles);
 
 }  // namespace wheelset::io

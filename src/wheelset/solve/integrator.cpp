@@ -53,6 +53,8 @@ struct Integrator::Impl {
   double pending_t = 0;
   std::vector<double> pending_x;
   std::vector<int> pending_events;
+  // OdeSystem::accepted() asked to stop at t_internal: returned once the output times before it are delivered.
+  bool stop_requested = false;
   // The step to restart with after reset(): the last accepted one (0: none yet, ARKODE estimates one). ARKODE's own
   // estimate after a restart is often a small fraction of the steps before (at the wheelset's contact switches
   // 1e-6 s against 1e-4 s), costs evaluations itself, and the steps then take several more steps to grow back.
@@ -181,6 +183,7 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
   if (m.pending) {
     if (tout < m.pending_t && m.dense_output(tout, x)) {
       r.t = tout;
+      r.before_root = true;
       return r;
     }
     m.pending = false;
@@ -202,6 +205,10 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
       }
       return r;
     }
+    if (m.stop_requested) {
+      r.status = AdvanceStatus::stopped;
+      break;
+    }
     if (++steps > m.opt.max_steps) {
       r.status = AdvanceStatus::failure;
       r.message = fmt::format("ARKODE stopped at t = {:.9g} s: more than {} steps before t = {:.9g} s", m.t_internal,
@@ -219,6 +226,7 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
     if (flag == ARK_SUCCESS || flag == ARK_TSTOP_RETURN) {
       m.t_internal = t;
       N_VScale(1.0, m.y, m.last);
+      m.stop_requested = !m.sys.accepted(t, N_VGetArrayPointer(m.y));
       continue;
     }
     if (flag == ARK_ROOT_RETURN) {
@@ -232,6 +240,7 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
         m.pending_x.assign(yv, yv + m.n);
         m.pending_events = std::move(events);
         r.t = tout;
+        r.before_root = true;
         return r;
       }
       r.status = AdvanceStatus::event;
@@ -262,6 +271,7 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
 void Integrator::reset(double t, const std::vector<double>& x) {
   Impl& m = *impl_;
   m.pending = false;
+  m.stop_requested = false;
   std::copy(x.begin(), x.end(), N_VGetArrayPointer(m.y));
   N_VScale(1.0, m.y, m.last);
   m.t_internal = t;

@@ -24,6 +24,10 @@ class OdeSystem {
   virtual int num_events() const { return 0; }
   /// Evaluates the event functions g[0..num_events()).
   virtual void events(double /*t*/, const double* /*x*/, double* /*g*/) {}
+  /// Called after every accepted internal step with the state at its end (not at a step that holds a root: the
+  /// caller sees the root's state in the AdvanceResult). Returning false asks advance() to stop there
+  /// (AdvanceStatus::stopped), after the output times before it are delivered.
+  virtual bool accepted(double /*t*/, const double* /*x*/) { return true; }
 };
 
 enum class Method {
@@ -46,13 +50,16 @@ struct IntegratorOptions {
   long max_steps = 2'000'000;        ///< steps allowed per call of advance() before failing
 };
 
-enum class AdvanceStatus { reached, event, failure };
+enum class AdvanceStatus { reached, event, failure, stopped };
 
 struct AdvanceResult {
   AdvanceStatus status = AdvanceStatus::reached;
-  double t = 0;                 ///< time reached [s]
+  double t = 0;                 ///< time reached [s] (stopped: the end of the step after which accepted() said stop)
   std::vector<int> events;      ///< at an event: for each event function, 0 (none), +1 (rising), -1 (falling)
   std::string message;          ///< for failure: the reason, in words
+  /// reached: the output comes from the dense output of a step that holds a root (the event follows at the next
+  /// call). Its interpolant spans the event, so across a switch of the system it is less accurate.
+  bool before_root = false;
 };
 
 struct IntegratorCounts {

@@ -19,6 +19,7 @@ std::string_view termination_name(Termination t) {
     case Termination::wheel_climb: return "wheel_climb";
     case Termination::integrator_failure: return "integrator_failure";
     case Termination::model_failure: return "model_failure";
+    case Termination::monitor: return "monitor";
   }
   return "?";
 }
@@ -36,6 +37,14 @@ std::vector<double> initial_vector(const WheelsetModel& model, const InitialStat
 namespace {
 
 using dynamics::ContactMode;
+
+/// The normal force of wheel w (0 left, 1 right): its tread and, in two-point contact, its flange [N].
+double wheel_normal_force(const Evaluation& e, int w) {
+  double N = 0;
+  for (int c = 0; c < e.contacts; ++c)
+    if (e.contact[c].wheel == w) N += e.contact[c].N;
+  return N;
+}
 
 // Event functions. 0, 1: normal force of contact 0 / 1 (left / right wheel; falling through 0: wheel lift, or in
 // two-point contact on that wheel the flange leaving); 2, 3 (single contact): the left / right wheel's contact
@@ -79,6 +88,36 @@ class WheelsetOde final : public OdeSystem {
     for (int w = 0; w < 2; ++w)
       for (double yj : lim_.other_jumps[w]) g[i++] = single ? (w == 0 ? pL : pR) - yj : 1.0;
   }
+  /// After every accepted step: its midpoint, on the cubic Hermite interpolant of the states and derivatives at
+  /// the step's ends (one evaluation, with a copy of the normal-force memory so that the integration does not see
+  /// it), then its end, whose evaluation is the one the event functions just used.
+  bool accepted(double t, const double* x) override {
+    if (!cached_eval(t, x)) return true;  // (not reached: the step's end was evaluated for the events)
+    const int n = size();
+    bool go_on = true;
+    if (t > prev_t_) {
+      const double h = t - prev_t_, tm = prev_t_ + 0.5 * h;
+      for (int i = 0; i < n; ++i) mid_x_[i] = 0.5 * (prev_x_[i] + x[i]) + 0.125 * h * (prev_dx_[i] - dx_[i]);
+      dynamics::NormalForceMemory memory = memory_;
+      ++evaluations;
+      // A midpoint whose contact lies on another branch of the geometry than the step's end (beyond a jump that
+      // the step's ends do not cross) is an artefact of the interpolant: left out.
+      if (model_.evaluate(tm, mid_x_.data(), mid_dx_.data(), mid_, memory, mode) &&
+          mid_.contact[0].geometry.flange == scratch_.contact[0].geometry.flange &&
+          mid_.contact[1].geometry.flange == scratch_.contact[1].geometry.flange)
+        go_on = observe(tm, mid_x_.data(), mid_);
+    }
+    start_step(t, x, dx_.data());
+    return observe(t, x, scratch_) && go_on;
+  }
+  /// The start of the next step (after an accepted step, and after an event's change of state).
+  void start_step(double t, const double* x, const double* dx) {
+    prev_t_ = t;
+    prev_x_.assign(x, x + size());
+    prev_dx_.assign(dx, dx + size());
+  }
+  /// Sees every accepted step's end (set by simulate); returns false to stop.
+  std::function<bool(double, const double*, const Evaluation&)> observe;
   bool eval(double t, const double* x, double* dxdt, Evaluation& e) {
     ++evaluations;
     const bool ok = model_.evaluate(t, x, dxdt, e, memory_, mode);
@@ -119,12 +158,15 @@ class WheelsetOde final : public OdeSystem {
   ContactMode cache_mode_ = ContactMode::single;
   double cache_t_ = 0;
   std::vector<double> cache_x_;
+  double prev_t_ = 0;
+  std::vector<double> prev_x_, prev_dx_, mid_x_ = std::vector<double>(9), mid_dx_ = std::vector<double>(9);
+  Evaluation mid_;
 };
 
 }  // namespace
 
 SimulationResult simulate(const WheelsetModel& model, const InitialState& initial, const SimulationOptions& opt,
-                          const std::function<void(const Sample&)>& on_sample) {
+                          const std::function<void(const Sample&)>& on_sample, const Monitor& monitor) {
   require_positive(opt.end_time, "simulation end time", "s");
   require_positive(opt.output_interval, "output interval", "s");
   const dynamics::GeometryLimits lim = model.geometry().limits();
@@ -138,18 +180,29 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
   Sample sample;
   std::vector<double> dx(x.size());
 
-  auto emit = [&](double t) {
+  // The extrema of the summary, over every point of the solution the model is evaluated at.
+  auto record = [&](const double* xs, const Evaluation& e) {
+    res.max_abs_y = std::max(res.max_abs_y, std::abs(xs[dynamics::kY]));
+    for (int i = 0; i < 2; ++i) {
+      res.max_LV[i] = std::max(res.max_LV[i], e.LV[i]);
+      res.min_N[i] = std::min(res.min_N[i], wheel_normal_force(e, i));
+    }
+  };
+  std::string stop_reason;  // set when the monitor stops the run
+  ode.observe = [&](double t, const double* xs, const Evaluation& e) {
+    record(xs, e);
+    if (!monitor) return true;
+    std::optional<std::string> why = monitor(t, xs, e);
+    if (why) stop_reason = std::move(*why);
+    return !why;
+  };
+  // An output sample interpolated in a step that holds an event (before_root) is written but not taken into the
+  // extrema: that step's interpolant spans the contact change (docs/outputs.md).
+  auto emit = [&](double t, bool before_root = false) {
     sample.t = t;
     sample.x = x;
     if (!ode.eval(t, x.data(), dx.data(), sample.e)) return false;
-    res.max_abs_y = std::max(res.max_abs_y, std::abs(x[dynamics::kY]));
-    for (int i = 0; i < 2; ++i) {
-      res.max_LV[i] = std::max(res.max_LV[i], sample.e.LV[i]);
-      double Nw = 0;
-      for (int c = 0; c < sample.e.contacts; ++c)
-        if (sample.e.contact[c].wheel == i) Nw += sample.e.contact[c].N;
-      res.min_N[i] = std::min(res.min_N[i], Nw);
-    }
+    if (!before_root) record(x.data(), sample.e);
     on_sample(sample);
     return true;
   };
@@ -173,6 +226,21 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     }
   };
   auto flange_onset = [&](int k) { return k == 0 ? lim.flange_onset_left : lim.flange_onset_right; };
+  // The state at an event before its change, recorded and shown to the monitor. The root is located just past the
+  // crossing, so at a contact jump (a wheel's contact within 1 um of one of its jumps, single contact) that state
+  // already has the other side's contact without the impact: then only the state after the impact is seen.
+  Evaluation at_event;
+  auto observe_before_event = [&](double t) {
+    if (!ode.eval(t, x.data(), dx.data(), at_event)) return true;
+    if (ode.mode == ContactMode::single)
+      for (int w : {0, 1}) {
+        const double p = at_event.g.sample_y[w];
+        if (std::abs(p - flange_onset(w)) < 1e-6) return true;
+        for (double yj : lim.other_jumps[w])
+          if (std::abs(p - yj) < 1e-6) return true;
+      }
+    return ode.observe(t, x.data(), at_event);
+  };
   auto place = [&](int k, double side) { place_at(k, flange_onset(k), side); };
   // Wheel k moving outwards relative to its rail (towards its flange).
   auto outward = [&](int k) {
@@ -235,6 +303,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
   if (!emit(0.0))
     throw InputError(fmt::format("the normal forces cannot be solved at the initial state (y = {} m, psi = {} rad)",
                                  initial.y, initial.psi));
+  ode.start_step(0.0, x.data(), dx.data());
   Integrator integ(ode, opt.integrator, 0.0, x);
   long k = 1;
   double t = 0;
@@ -247,7 +316,12 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
       emit(t);
       return finish(Termination::integrator_failure, t, r.message);
     }
+    if (r.status == AdvanceStatus::stopped) {
+      emit(t);
+      return finish(Termination::monitor, t, stop_reason);
+    }
     if (r.status == AdvanceStatus::event) {
+      const bool go_on = observe_before_event(t);
       auto fired = [&](int i) { return r.events[static_cast<std::size_t>(i)]; };
       for (int i : {4, 5}) {
         if (fired(i) <= 0) continue;
@@ -318,10 +392,35 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
           place(kw, +1.0);
         }
       }
+      // The state after the event. A normal force that the change of contact leaves negative is a lift now: its
+      // root will not be seen (the event function starts below zero).
+      if (!ode.eval(t, x.data(), dx.data(), at_event)) return finish(Termination::model_failure, t,
+          fmt::format("the normal-force iteration failed after the contact change at t = {:.6f} s", t));
+      if (opt.stop_on_wheel_lift) {
+        const int first = ode.mode == ContactMode::two_point_right ? 0 : (ode.mode == ContactMode::two_point_left ? 1 : 0);
+        const int last = ode.mode == ContactMode::single ? 1 : first;
+        for (int w = first; w <= last; ++w) {
+          const double Nw = wheel_normal_force(at_event, w);
+          if (Nw >= 0) continue;
+          const char* wheel = w == 0 ? "left" : "right";
+          res.events.push_back({t, "wheel_lift", wheel});
+          record(x.data(), at_event);
+          emit(t);
+          return finish(Termination::wheel_lift, t,
+                        fmt::format("the {} wheel's normal force would be {:.1f} kN after the contact change at "
+                                    "t = {:.6f} s: the wheel lifts", wheel, Nw / 1e3, t));
+        }
+      }
+      if (!ode.observe(t, x.data(), at_event) || !go_on) {
+        emit(t);
+        return finish(Termination::monitor, t, stop_reason);
+      }
+      ode.start_step(t, x.data(), dx.data());
       integ.reset(t, x);
       continue;
     }
-    if (!emit(t)) return finish(Termination::model_failure, t, "the normal-force iteration failed at an output time");
+    if (!emit(t, r.before_root))
+      return finish(Termination::model_failure, t, "the normal-force iteration failed at an output time");
     if (t >= opt.end_time) return finish(Termination::end_time, t, "reached the end time");
     ++k;
   }

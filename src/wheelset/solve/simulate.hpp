@@ -4,6 +4,7 @@
 // reason. A failed or blown-up integration is a result: it stops with a reason and keeps every sample so far.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,7 @@ struct SimulationOptions {
   bool stop_on_climb = true;
 };
 
-enum class Termination { end_time, wheel_lift, wheel_climb, integrator_failure, model_failure };
+enum class Termination { end_time, wheel_lift, wheel_climb, integrator_failure, model_failure, monitor };
 std::string_view termination_name(Termination t);
 
 struct EventRecord {
@@ -44,6 +45,11 @@ struct Sample {
   dynamics::Evaluation e;
 };
 
+/// Watches the solution after every accepted integration step and at every event (before and after the event's
+/// change of state), with the state and the model's evaluation there (no extra evaluation: the event functions
+/// were evaluated at the same point). Returns a reason to stop the run (Termination::monitor) or nothing.
+using Monitor = std::function<std::optional<std::string>(double t, const double* x, const dynamics::Evaluation& e)>;
+
 struct SimulationResult {
   Termination termination = Termination::end_time;
   double t_end = 0;                 ///< time reached [s]
@@ -52,6 +58,8 @@ struct SimulationResult {
   IntegratorCounts counts;
   long normal_iterations = 0;       ///< total normal-force iterations over all evaluations
   long evaluations = 0;             ///< model evaluations (right-hand sides, events and outputs)
+  // Extrema over every accepted step, every event (before and after it) and every output sample: they do not
+  // depend on the output interval (docs/outputs.md).
   double max_abs_y = 0;             ///< [m]
   double impact_energy = 0;         ///< kinetic energy lost in contact-jump impacts [J]
   long tread_jumps = 0;             ///< crossings of contact jumps other than tread -> flange (plastic impacts)
@@ -61,9 +69,11 @@ struct SimulationResult {
 };
 
 /// Runs the simulation; `on_sample` receives every output sample in time order (including the first and the
-/// last, at the termination time). Throws InputError for invalid options or an initial state outside the table.
+/// last, at the termination time); `monitor` (optional) may stop the run. Throws InputError for invalid options
+/// or an initial state outside the table.
 SimulationResult simulate(const dynamics::WheelsetModel& model, const InitialState& initial,
-                          const SimulationOptions& options, const std::function<void(const Sample&)>& on_sample);
+                          const SimulationOptions& options, const std::function<void(const Sample&)>& on_sample,
+                          const Monitor& monitor = {});
 
 /// The initial state vector for the model (rails at rest in their unloaded position).
 std::vector<double> initial_vector(const dynamics::WheelsetModel& model, const InitialState& initial);
