@@ -6,12 +6,15 @@ import os
 import re
 import sys
 
+from study import TERMINATION, no_impulse_row, table_row
+
 
 def main(folder):
     errors = []
     need = ["report.md", "report.html", "report.json", "steady.csv", "steady_two_point_left.csv",
             "steady_two_point_right.csv", "stability/eigenvalues.csv",
-            "stability/stability.json", "limit_cycles/limit_cycles.json", "limit_cycles/limit_cycles.csv"]
+            "stability/stability.json", "limit_cycles/limit_cycles.json", "limit_cycles/limit_cycles.csv",
+            "bifurcation/bifurcation.json", "bifurcation/bifurcation.csv", "basin/limit_cycles.json"]
     for v in (30, 35, 110):
         need += [f"run_{v}/timeseries.csv", f"run_{v}/summary.json", f"no_impulse_{v}/summary.json"]
     md = open(os.path.join(folder, "report.md")).read()
@@ -26,17 +29,18 @@ def main(folder):
     # Numbers: each run's termination and times, and the limit-cycle table, as printed from the JSON outputs.
     for v in (30, 35, 110):
         s = json.load(open(os.path.join(folder, f"run_{v}", "summary.json")))
-        row = f"| {v} m/s | {s['termination']} | {s['termination_time']:.4f} | {1e3 * s['max_abs_y']:.3f} |"
+        row = f"| {v} m/s | {TERMINATION[s['termination']]} | {s['termination_time']:.4f} | {1e3 * s['max_abs_y']:.3f} |"
         if row not in md:
             errors.append(f"report row for {v} m/s does not match summary.json: {row}")
     for v in (30, 35, 110):
         s = json.load(open(os.path.join(folder, f"no_impulse_{v}", "summary.json")))
-        row = (f"| {v} m/s | {s['termination']} | {s['termination_time']:.4f} | {0.0 - s['impact_energy']:.1f} | "
-               f"{s['max_LV']['left']:.3f} | {s['max_LV']['right']:.3f} |")
+        row = no_impulse_row(v, s)
         if row not in md:
             errors.append(f"report row for {v} m/s without impulse does not match its summary.json: {row}")
+    report = json.load(open(os.path.join(folder, "report.json")))
+    linear = {h["speed"]: h["frequency"] for h in report["linear_at_table_speeds"]["hunting"]}
     for e in json.load(open(os.path.join(folder, "limit_cycles", "limit_cycles.json"))):
-        row = f"| {e['speed']:g} | {e['outcome']} | {1e3 * e['amplitude']:.3f} | {e['frequency']:.3f} |"
+        row = table_row(e, linear.get(e["speed"]))
         if row not in md:
             errors.append(f"limit-cycle row does not match limit_cycles.json: {row}")
     g = json.load(open(os.path.join(folder, "geometry", "summary.json")))

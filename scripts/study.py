@@ -23,6 +23,18 @@ import plot_stability  # noqa: E402
 
 CASES = os.path.join(ROOT, "cases", "haque1996")
 LIMIT_CYCLE_SPEEDS = [2, 5, 10, 15, 20, 22.5, 25, 27.5, 30]
+LIMIT_CYCLE_OFFSETS = [0.001, 0.004, 0.007]  # m
+BASIN_SPEEDS = [2, 5, 10, 15, 20, 25, 30]
+BASIN_OFFSETS = [0.0005, 0.001, 0.002, 0.003, 0.004, 0.005, 0.006, 0.007, 0.0079]
+# Words for the report instead of program identifiers.
+MOTION = {"limit_cycle": "limit cycle", "decay": "decays", "growth": "still growing", "irregular": "irregular",
+          "wheel_lift": "wheel lift", "wheel_climb": "wheel climb", "not_settled": "not settled", "failure": "failed"}
+TERMINATION = {"end_time": "no derailment to the end", "wheel_lift": "wheel lift", "wheel_climb": "wheel climb",
+               "integrator_failure": "integration failed", "model_failure": "model evaluation failed",
+               "monitor": "stopped"}
+OUTCOME_STYLE = {"limit_cycle": ("o", "C0"), "growth": ("^", "C2"), "decay": ("v", "C7"), "irregular": ("*", "C3"),
+                 "not_settled": ("s", "C4"), "wheel_lift": ("x", "C1"), "wheel_climb": ("P", "C5"), "failure": ("X", "k")}
+CASE_COLOUR = {30: "C0", 35: "C1", 110: "C2"}  # one colour per run across all figures
 
 
 class Study:
@@ -89,24 +101,87 @@ def main():
     r["stability_30"] = s.tool("hunting frequency at 30 m/s", ["stability", cg, "--speeds", "30,30.5"])
     d, _ = read_csv(os.path.join(a.out, "stability", "eigenvalues.csv"))
     fig, ax = plt.subplots(figsize=(7, 5))
-    plot_stability.draw(fig, ax, d)
+    plot_stability.draw(fig, ax, d, critical_speed=r["stability"]["critical_speed"],
+                        critical_frequency=r["stability"]["critical_frequency"])
     ax.set_title("Root locus, free wheelset (classical linear analysis)")
     s.save(fig, "root_locus", "Eigenvalues of the linearised free wheelset versus speed (hunting mode coloured by speed).")
 
-    # 2. Limit cycles versus speed, from an initial offset close to flange contact.
-    lc_speeds = ",".join(str(v) for v in (LIMIT_CYCLE_SPEEDS[::3] if s.quick else LIMIT_CYCLE_SPEEDS))
-    r["limit_cycles"] = s.tool("limit cycles", ["limit-cycle", cg, "--speeds", lc_speeds, "--initial-y", "0.007",
-                                                "--out", os.path.join(a.out, "limit_cycles")] + s.end_time(8.0))
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for outcome, marker in (("limit_cycle", "o"), ("decay", "v"), ("not_settled", "s"), ("wheel_lift", "x"), ("wheel_climb", "^")):
-        pts = [e for e in r["limit_cycles"] if e["outcome"] == outcome]
+    # 2. What the motion does at each speed from several initial offsets (runs of a fixed distance, so that the slow
+    # low-speed motions get as many cycles as the fast ones), the linear hunting frequency beside it.
+    distance = ["--distance", "20" if s.quick else "300"]
+    lc_speeds = LIMIT_CYCLE_SPEEDS[::4] if s.quick else LIMIT_CYCLE_SPEEDS
+    lc_offsets = LIMIT_CYCLE_OFFSETS[2:] if s.quick else LIMIT_CYCLE_OFFSETS
+    r["limit_cycles"] = s.tool("limit cycles", ["limit-cycle", cg, "--speeds", ",".join(f"{v:g}" for v in lc_speeds),
+                                                "--initial-y", ",".join(f"{y:g}" for y in lc_offsets),
+                                                "--out", os.path.join(a.out, "limit_cycles")] + distance)
+    r["linear_at_table_speeds"] = s.tool("linear hunting frequencies", ["stability", cg, "--speeds",
+                                                                        ",".join(f"{v:g}" for v in lc_speeds)])
+    cycles = json.load(open(os.path.join(a.out, "limit_cycles", "limit_cycles.json")))
+    fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    for e in cycles:
+        amp = [1e3 * c[1] for c in e["cycles"]]
+        if len(amp) > 1:
+            ax.plot(amp[:-1], amp[1:], ".", ms=4, label=f"{e['speed']:g} m/s from {1e3 * e['initial_y']:g} mm")
+    lim = [0, 8.5]
+    ax.plot(lim, lim, "k:", lw=0.8)
+    ax.set_xlabel("amplitude of cycle k [mm]"); ax.set_ylabel("amplitude of cycle k+1 [mm]"); ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=6, ncol=2, loc="upper left")
+    ax.set_title("Return map of the cycle amplitudes")
+    s.save(fig, "return_map", "Return map: each cycle's amplitude against the previous one for every run of the table. "
+           "A limit cycle is a point on the diagonal (8 mm: the flange clearance); growth climbs above it; an "
+           "irregular motion would scatter.")
+
+    # 2b. The bifurcation diagram: the attractor followed down and up in speed, each run from the previous one's state.
+    down, up = ("30,20", "30,35") if s.quick else ("30:0.5:60", "30:40:5")
+    r["bifurcation"] = s.tool("bifurcation diagram", ["bifurcation", cg, "--down", down, "--up", up, "--initial-y",
+                                                      "0.007", "--out", os.path.join(a.out, "bifurcation")] + distance)
+    d_eig, _ = read_csv(os.path.join(a.out, "stability", "eigenvalues.csv"))
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.8))
+    for branch, marker, colour in (("down", "v", "C0"), ("up", "^", "C1")):
+        pts = r["bifurcation"][branch]
+        v = [e["speed"] for e in pts]
+        lo = [1e3 * e["amplitude_min"] for e in pts]
+        hi = [1e3 * e["amplitude_max"] for e in pts]
+        axs[0].vlines(v, lo, hi, color=colour, lw=1)
+        axs[0].plot(v, [1e3 * e["amplitude"] for e in pts], marker, color=colour, ms=4, ls="",
+                    label=f"speed stepped {branch}")
+        axs[1].plot(v, [e["frequency"] for e in pts], marker, color=colour, ms=4, ls="",
+                    label=f"limit cycle, speed stepped {branch}")
+    hunt = [i for i, h in enumerate(d_eig["hunting"]) if h == 1]
+    axs[1].plot([d_eig["speed"][i] for i in hunt], [d_eig["frequency"][i] for i in hunt], "k-", lw=1,
+                label="linear hunting mode")
+    crit = r["stability"]["critical_speed"]
+    for ax in axs:
+        if crit is not None:
+            ax.axvline(crit, color="r", ls="--", lw=1, label=f"linear critical speed {crit:.2f} m/s")
+        ax.set_xlabel("speed [m/s]"); ax.grid(alpha=0.3)
+    axs[0].axhline(1e3 * r["geometry"]["flange_clearance_target"], color="0.4", ls=":", lw=1, label="flange clearance")
+    axs[0].set_ylabel("amplitude of y [mm] (bars: range over the cycles)"); axs[0].set_ylim(bottom=0)
+    axs[1].set_ylabel("frequency [Hz]")
+    axs[0].legend(fontsize=8, loc="lower right"); axs[1].legend(fontsize=8, loc="upper left")
+    axs[0].set_title("Amplitude of the attractor"); axs[1].set_title("Non-linear and linear hunting frequency")
+    s.save(fig, "bifurcation", "Bifurcation diagram: the motion followed from 30 m/s down and up in speed, each run "
+           "starting from the previous one's state as y crosses its midline upwards; amplitude (left) and frequency "
+           "(right) against the linear analysis.")
+
+    # 2c. Basin map: what the motion does from each initial offset at each speed.
+    bs, bo = ((BASIN_SPEEDS[::3], BASIN_OFFSETS[::4]) if s.quick else (BASIN_SPEEDS, BASIN_OFFSETS))
+    r["basin"] = s.tool("basin map", ["limit-cycle", cg, "--speeds", ",".join(f"{v:g}" for v in bs), "--initial-y",
+                                      ",".join(f"{y:g}" for y in bo), "--out", os.path.join(a.out, "basin")] + distance)
+    fig, ax = plt.subplots(figsize=(8, 4.8))
+    for outcome, (marker, colour) in OUTCOME_STYLE.items():
+        pts = [e for e in r["basin"] if e["outcome"] == outcome]
         if pts:
-            ax.plot([e["speed"] for e in pts], [1e3 * e["amplitude"] for e in pts], marker, ls="", label=outcome)
-    if r["stability"]["critical_speed"] is not None:
-        ax.axvline(r["stability"]["critical_speed"], color="r", ls="--", label="linear critical speed")
-    ax.set_xlabel("speed [m/s]"); ax.set_ylabel("amplitude of y [mm]"); ax.grid(alpha=0.3); ax.legend()
-    ax.set_title("Limit-cycle amplitude versus speed (initial y = 7 mm)")
-    s.save(fig, "bifurcation", "Amplitude of the lateral motion versus speed; outcome of each run.")
+            ax.plot([e["speed"] for e in pts], [1e3 * e["initial_y"] for e in pts], marker, color=colour, ms=9,
+                    ls="", label=MOTION[outcome])
+    if crit is not None:
+        ax.axvline(crit, color="r", ls="--", lw=1, label="linear critical speed")
+    ax.set_xlabel("speed [m/s]"); ax.set_ylabel("initial lateral offset [mm]"); ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    ax.set_title(f"What the motion does after {distance[1]} m, by initial offset and speed")
+    s.save(fig, "basin", "Basin map: the class of the motion after a run of a fixed distance from each initial lateral "
+           "offset (at rest otherwise) and speed.")
 
     # 3. cg-load runs at 30 and 35 m/s.
     runs = {}
@@ -116,8 +191,10 @@ def main():
         runs[v], _ = read_csv(os.path.join(d_, "timeseries.csv"))
     fig, ax = plt.subplots(figsize=(8, 4))
     for v, d_ in runs.items():
-        ax.plot(d_["t"], [1e3 * y for y in d_["y"]], label=f"{v} m/s: {r[f'run_{v}']['termination']}")
-    ax.set_xlabel("time [s]"); ax.set_ylabel("lateral displacement y [mm]"); ax.grid(alpha=0.3); ax.legend()
+        ax.plot(d_["t"], [1e3 * y for y in d_["y"]], color=CASE_COLOUR[v],
+                label=f"{v} m/s: {TERMINATION[r[f'run_{v}']['termination']]}")
+    ax.set_xlabel("time [s]"); ax.set_ylabel("lateral displacement y [mm]"); ax.grid(alpha=0.3)
+    ax.set_ylim(-11, 13); ax.legend(loc="upper right", ncol=2, fontsize=8)
     s.save(fig, "y_vs_time_30_35", "Lateral displacement versus time at 30 and 35 m/s (cg load 72,280 N).")
     d30 = runs[30]
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -129,18 +206,19 @@ def main():
         ax.grid(alpha=0.3)
     fig.suptitle("30 m/s: yaw and lateral velocity versus lateral displacement")
     s.save(fig, "phase_30", "Yaw and lateral velocity versus lateral displacement at 30 m/s.")
-    fig, axs = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, axs = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     nl, nr = wheel_normal_forces(d30)
     axs[0].plot(d30["t"], [n / 1e3 for n in nl], label="left wheel")
     axs[0].plot(d30["t"], [n / 1e3 for n in nr], label="right wheel")
     flange = [nlf if m == 1 else (nrf if m == 2 else 0.0)
               for nlf, nrf, m in zip(d30["N_left"], d30["N_right"], d30["contact_mode"])]
     axs[0].plot(d30["t"], [n / 1e3 for n in flange], label="flange contact (two-point)", lw=0.8)
-    axs[0].set_ylabel("normal force [kN]"); axs[0].legend()
+    axs[0].set_ylabel("normal force [kN]"); axs[0].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
     axs[1].plot(d30["t"], d30["LV_left"], label="L/V left")
     axs[1].plot(d30["t"], d30["LV_right"], label="L/V right")
     axs[1].plot(d30["t"], d30["nadal_limit"], "k--", label="Nadal limit")
-    axs[1].set_xlabel("time [s]"); axs[1].set_ylabel("L/V [-]"); axs[1].legend()
+    axs[1].set_xlabel("time [s]"); axs[1].set_ylabel("L/V [-]")
+    axs[1].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
     for ax in axs:
         ax.grid(alpha=0.3)
     s.save(fig, "forces_30", "Normal force of each wheel (tread + flange) and of the flange in two-point contact, and L/V with the Nadal limit, at 30 m/s.")
@@ -154,17 +232,23 @@ def main():
     d_ = os.path.join(a.out, "run_110")
     r["run_110"] = s.tool("wheel-climb run at 110 m/s", ["run", wl, "--out", d_] + s.end_time(2.0))
     d110, _ = read_csv(os.path.join(d_, "timeseries.csv"))
-    fig, axs = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
-    axs[0].plot(d110["t"], [1e3 * y for y in d110["y"]]); axs[0].set_ylabel("y [mm]")
+    fig, axs = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
+    axs[0].plot(d110["t"], [1e3 * y for y in d110["y"]], color=CASE_COLOUR[110]); axs[0].set_ylabel("y [mm]")
     nl, nr = wheel_normal_forces(d110)
     axs[1].plot(d110["t"], [n / 1e3 for n in nl], label="left wheel")
     axs[1].plot(d110["t"], [n / 1e3 for n in nr], label="right wheel"); axs[1].set_ylabel("normal force [kN]")
-    axs[1].legend()
-    axs[2].plot(d110["t"], d110["spin_rate"]); axs[2].set_ylabel("spin rate [rad/s]"); axs[2].set_xlabel("time [s]")
+    axs[1].legend(fontsize=8, loc="lower right")
+    axs[2].plot(d110["t"], d110["LV_left"], label="L/V left")
+    axs[2].plot(d110["t"], d110["LV_right"], label="L/V right")
+    axs[2].plot(d110["t"], d110["nadal_limit"], "k--", label="Nadal limit (flanging wheel)")
+    axs[2].set_ylabel("L/V [-]"); axs[2].legend(fontsize=8, loc="center right")
+    axs[3].plot(d110["t"], d110["spin_rate"], color=CASE_COLOUR[110]); axs[3].set_ylabel("spin rate [rad/s]")
+    axs[3].set_xlabel("time [s]")
     for ax in axs:
         ax.grid(alpha=0.3)
-    fig.suptitle(f"110 m/s, 292,410 N per wheel: {r['run_110']['termination']}")
-    s.save(fig, "run_110", "Lateral displacement, normal forces and spin rate at 110 m/s (wheel loads 292,410 N).")
+    fig.suptitle(f"110 m/s, 292,410 N per wheel: {TERMINATION[r['run_110']['termination']]}")
+    s.save(fig, "run_110", "Lateral displacement, normal forces, L/V with the Nadal limit and spin rate at 110 m/s "
+           "(wheel loads 292,410 N).")
 
     # 4b. The paper's derailment predictions and the flange strike without impulse (docs/model.md §10): one contact
     # per wheel, and the contact crosses the tread -> flange kink with y' and psi' unchanged.
@@ -178,18 +262,24 @@ def main():
         noimp[v], _ = read_csv(os.path.join(d_, "timeseries.csv"))
     fig, axs = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for v in (30, 35):
-        axs[0].plot(runs[v]["t"], [1e3 * y for y in runs[v]["y"]], label=f"{v} m/s, plastic strike + two-point contact")
-        axs[0].plot(noimp[v]["t"], [1e3 * y for y in noimp[v]["y"]], "--",
-                    label=f"{v} m/s, no impulse: {r[f'no_impulse_{v}']['termination']}")
+        axs[0].plot(runs[v]["t"], [1e3 * y for y in runs[v]["y"]], color=CASE_COLOUR[v],
+                    label=f"{v} m/s, plastic strike + two-point contact")
+        axs[0].plot(noimp[v]["t"], [1e3 * y for y in noimp[v]["y"]], "--", color=CASE_COLOUR[v], lw=2,
+                    label=f"{v} m/s, no impulse: {TERMINATION[r[f'no_impulse_{v}']['termination']]}")
         nl, nr = wheel_normal_forces(noimp[v])
-        axs[1].plot(noimp[v]["t"], [min(a_, b_) / 1e3 for a_, b_ in zip(nl, nr)], label=f"{v} m/s, no impulse")
-    axs[0].set_ylabel("lateral displacement y [mm]"); axs[0].legend(fontsize=7)
-    axs[1].set_ylabel("smaller wheel normal force [kN]"); axs[1].set_xlabel("time [s]"); axs[1].legend(fontsize=7)
+        # The last sample of a lift after a contact change holds the force the rigid contact would need (negative).
+        axs[1].plot(noimp[v]["t"], [min(a_, b_) / 1e3 for a_, b_ in zip(nl, nr)], color=CASE_COLOUR[v],
+                    label=f"{v} m/s, no impulse")
+    axs[0].set_ylabel("lateral displacement y [mm]"); axs[0].set_ylim(-11, 15)
+    axs[0].legend(fontsize=7, loc="upper right", ncol=2)
+    axs[1].set_ylabel("smaller wheel normal force [kN]"); axs[1].set_xlabel("time [s]")
+    axs[1].legend(fontsize=7, loc="lower right")
     for ax in axs:
         ax.grid(alpha=0.3)
     s.save(fig, "no_impulse_30_35", "Lateral displacement at 30 and 35 m/s with the flange strike as a plastic impact into "
            "two-point contact (solid) and crossing the tread-to-flange kink without impulse (dashed), and the smaller "
-           "wheel normal force of the latter.")
+           "wheel normal force of the latter; its last point is the force the flange contact would need after the "
+           "crossing (negative: the wheel lifts there).")
 
     # 5. Steady-state steering on tangent and curved track (the paper's Figures 10 and 11).
     yaw_grid = "-0.01:0.01:5" if s.quick else "-0.01:0.01:21"
@@ -206,7 +296,7 @@ def main():
             ["steady", cg, "--two-point", wheel, "--lateral-force-grid",
              "-90000:90000:7" if s.quick else "-90000:90000:19", "--yaw-grid", yaw_grid, "--radii", "0,500", "--out", f])
         two_point[wheel], _ = read_csv(f)
-    fig, axs = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
+    fig, axs = plt.subplots(1, 2, figsize=(15, 5.5), sharey=True)
     ys = sorted(set(st["y"]))
     colours = plt.cm.coolwarm([i / max(1, len(ys) - 1) for i in range(len(ys))])
     for ax, R in zip(axs, (0.0, 500.0)):
@@ -234,7 +324,7 @@ def main():
         ax.set_title("tangent track" if R == 0 else f"curve R = {R:.0f} m")
         ax.set_xlabel("normalised lateral force [-]"); ax.grid(alpha=0.3)
     axs[0].set_ylabel("normalised yaw moment [-]")
-    axs[1].legend(fontsize=7, ncol=2)
+    axs[1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
     s.save(fig, "steady_steering", "Normalised yaw moment versus normalised lateral force, yaw -10..10 mrad, for each "
            "lateral displacement (dashed: flange contact), tangent track and a 500 m curve; open triangles: tread + "
            "flange (two-point) contact at the flange jump (▲ left, ▼ right wheel), one dotted line per yaw with the "
@@ -254,6 +344,25 @@ def versions(exe):
     return v
 
 
+def headline(r):
+    """The answer in one sentence, built from the runs: does the paper's wheelset derail, against the paper."""
+    runs = [(v, r[f"run_{v}"]) for v in (30, 35, 110)]
+    derailed = [f"{v} m/s ({TERMINATION[j['termination']]} at {j['termination_time']:.2f} s)" for v, j in runs
+                if j["termination"] in ("wheel_lift", "wheel_climb")]
+    lv = max(max(j["max_LV"].values()) for _, j in runs)
+    if derailed:
+        ours = "the wheelset derails at " + ", ".join(derailed)
+    else:
+        ours = (f"no run derails: at 30 and 35 m/s (cg load) and at 110 m/s (wheel loads) the wheelset strikes its "
+                f"flanges in a limit cycle to the end of the run, with L/V at most {lv:.2f}")
+    ni = [(v, r[f"no_impulse_{v}"]) for v in (30, 35, 110)]
+    ni_text = ", ".join(f"{v} m/s: {TERMINATION[j['termination']]} at {j['termination_time']:.2f} s" for v, j in ni)
+    return (f"**Derailment.** With the flange strike as a plastic impact into tread + flange contact, {ours}; the paper "
+            f"reports wheel lift for the cg-loaded wheelset at higher speed and wheel climb at 110 m/s. Crossing the "
+            f"strike without impulse, as the paper appears to have done (energy is created, not physics), gives "
+            f"{ni_text}.")
+
+
 def write_report(s, r):
     st = r["stability"]
     h30 = r["stability_30"]["hunting"][0] if r["stability_30"]["hunting"] else None
@@ -262,37 +371,61 @@ def write_report(s, r):
         lines += ["**Quick run (shortened simulations): numbers are not converged results.**", ""]
     lines += ["Free wheelset of the paper's Table 1 (1751 kg, spin inertia 200 kg m², yaw inertia 761 kg m², r0 0.42 m, "
               "μ 0.375, flange clearance 0.008 m), AAR 1:20 wheel on 136RE rail (parametric reconstructions), rigid "
-              "tangent track; case files in `cases/haque1996/`.", "",
+              "tangent track; case files in `cases/haque1996/`.", "", headline(r), "",
               "## Predictions in one sentence each", ""]
     crit = st["critical_speed"]
+    g = r["geometry"]
+    conicity = [c["en15302"] for c in g["equivalent_conicity"] if c["en15302"] is not None]
     lines.append(f"- **Linear critical speed** ({st['method']} analysis): "
                  + (f"{crit:.3f} m/s, hunting frequency there {st['critical_frequency']:.3f} Hz." if crit is not None
-                    else f"none found: {st['message']}."))
+                    else f"none found: {st['message']}.")
+                 + " A free wheelset has nothing that holds it in yaw: no suspension stiffness, only the gravitational "
+                   "stiffness and the creep forces. The creep forces damp the kinematic oscillation less as the speed "
+                   "rises (as 1/V) while the inertia forces grow, so it hunts from a walking pace on; a vehicle owes its "
+                   "critical speed to the yaw stiffness of its primary suspension.")
+    if conicity:
+        lines.append(f"- **Equivalent conicity** (EN 15302, amplitudes 1–7 mm): {min(conicity):.4f} to "
+                     f"{max(conicity):.4f}: the 1:20 tread is a cone up to the flange root.")
     if h30:
         lines.append(f"- **Hunting at 30 m/s** (linear): {h30['frequency']:.3f} Hz, real part {h30['real']:.3f} 1/s.")
-    lines.append("- **Limit cycles**: see the table; " + ", ".join(
-        f"{e['speed']:g} m/s → {e['outcome']}" for e in r["limit_cycles"]) + ".")
+    lc = [e for e in r["limit_cycles"] if e["outcome"] == "limit_cycle"]
+    if lc:
+        amps = sorted({round(1e3 * e["amplitude"], 3) for e in lc})
+        lines.append(f"- **Amplitude of the flange-to-flange motion**: {', '.join(f'{a:g}' for a in amps)} mm, the flange "
+                     f"clearance ({1e3 * g['flange_clearance_target']:g} mm): the flanges, not the creep forces, bound "
+                     f"the hunting of a free wheelset.")
+    bif = r["bifurcation"]
+    low = bif["lowest_sustained_speed"]
+    tried = min(e["speed"] for e in bif["down"]) if bif["down"] else None
+    if low is not None:
+        below = "" if crit is None or low >= crit else f", below the linear critical speed {crit:.2f} m/s"
+        lines.append(f"- **Non-linear critical speed**: following the motion down in speed from 30 m/s, it is sustained "
+                     f"down to {low:g} m/s{below}" + (" (the lowest speed tried)" if low == tried else "") + ".")
+    lines.append("- **Motion at each speed**: see the table; " + "; ".join(
+        f"{e['speed']:g} m/s from {1e3 * e['initial_y']:g} mm: {MOTION[e['outcome']]}" for e in r["limit_cycles"]) + ".")
     for v in (30, 35, 110):
         j = r[f"run_{v}"]
-        lines.append(f"- **Run at {v} m/s**: {j['termination']} at t = {j['termination_time']:.3f} s; max |y| = "
+        lines.append(f"- **Run at {v} m/s**: {TERMINATION[j['termination']]} (t = {j['termination_time']:.3f} s); max |y| = "
                      f"{1e3 * j['max_abs_y']:.2f} mm, max L/V left/right = {j['max_LV']['left']:.3f}/{j['max_LV']['right']:.3f}.")
-    n30 = r["no_impulse_30"]
-    lines.append(f"- **Flange strike without impulse** (the paper's apparent treatment, not physics): at 30 m/s "
-                 f"{n30['termination']} at t = {n30['termination_time']:.3f} s, {0.0 - n30['impact_energy']:.0f} J created "
-                 f"at the strikes (see below).")
-    g = r["geometry"]
     lines.append(f"- **Contact geometry**: flange-back spacing {1e3 * g['flange_back_spacing']:.2f} mm for the 8 mm "
                  f"clearance; flange contact at ±{1e3 * g['flange_contact_y']['left']:.3f} mm; maximum flange angle "
                  f"{g['max_contact_angle']['left'] * 57.29577951308232:.2f}°.")
-    lines += ["", "## Limit cycles (initial y = 7 mm)", "", "| speed [m/s] | outcome | amplitude [mm] | frequency [Hz] |",
-              "|---|---|---|---|"]
+    linear = {h["speed"]: h["frequency"] for h in r["linear_at_table_speeds"]["hunting"]}
+    lines += ["", "## What the motion does (runs of a fixed distance from several initial offsets)", "",
+              "Classification (docs/model.md §11): a *limit cycle* repeats its amplitude, period and offset 4 times "
+              "within 0.2 %; *decays* needs the amplitude to fall in each of 4 cycles to below 10 µm; *still growing* "
+              "is a run that ends with the amplitude rising in each of its last 4 cycles; *irregular*, 8 cycles after "
+              "the first second that neither repeat nor rise or fall steadily; otherwise *not settled*.", "",
+              "| speed [m/s] | initial y [mm] | motion | amplitude [mm] | frequency [Hz] | linear frequency [Hz] | "
+              "flange strikes | decided at [s] |", "|---|---|---|---|---|---|---|---|"]
     for e in r["limit_cycles"]:
-        lines.append(f"| {e['speed']:g} | {e['outcome']} | {1e3 * e['amplitude']:.3f} | {e['frequency']:.3f} |")
-    lines += ["", "## Runs", "", "| run | termination | time [s] | max abs y [mm] | max L/V left | max L/V right | steps | RHS evaluations | wall [s] |",
+        lin = linear.get(e["speed"])
+        lines.append(table_row(e, lin))
+    lines += ["", "## Runs", "", "| run | outcome | time [s] | max abs y [mm] | max L/V left | max L/V right | steps | RHS evaluations | wall [s] |",
               "|---|---|---|---|---|---|---|---|---|"]
     for v in (30, 35, 110):
         j = r[f"run_{v}"]
-        lines.append(f"| {v} m/s | {j['termination']} | {j['termination_time']:.4f} | {1e3 * j['max_abs_y']:.3f} | "
+        lines.append(f"| {v} m/s | {TERMINATION[j['termination']]} | {j['termination_time']:.4f} | {1e3 * j['max_abs_y']:.3f} | "
                      f"{j['max_LV']['left']:.3f} | {j['max_LV']['right']:.3f} | {j['counts']['steps']} | "
                      f"{j['counts']['rhs_evaluations']} | {j['wall_time']:.3f} |")
     lines += ["", "## The paper's derailment predictions and the flange strike", "",
@@ -301,13 +434,13 @@ def write_report(s, r):
               "their end as limit cycles. A model with vertical "
               "and roll from the contact constraints and no impact law, as the paper's appears to be, crosses the kink of "
               "z(y), φ(y) at the tread-to-flange jump with y' and ψ' unchanged: the constraint velocities jump and kinetic "
-              "energy is created. With that treatment (`contact.two_point=false`, `contact.jump_impact=false`; a reading of "
-              "the paper's method, not physics):", "",
-              "| run | termination | time [s] | energy gained at strikes [J] | max L/V left | max L/V right |", "|---|---|---|---|---|---|"]
+              "energy is created. With that treatment (one contact per wheel, the strike crossed without impulse; a "
+              "reading of the paper's method, not physics) the flange contact would have to pull right after the "
+              "crossing, so the wheel lifts at the first strike:", "",
+              "| run | outcome | time [s] | energy gained at strikes [J] | max L/V left | max L/V right |", "|---|---|---|---|---|---|"]
     for v in (30, 35, 110):
         j = r[f"no_impulse_{v}"]
-        lines.append(f"| {v} m/s | {j['termination']} | {j['termination_time']:.4f} | {0.0 - j['impact_energy']:.1f} | "
-                     f"{j['max_LV']['left']:.3f} | {j['max_LV']['right']:.3f} |")
+        lines.append(no_impulse_row(v, j))
     lines += ["", "## Figures", ""]
     for stem, cap in s.figures:
         lines += [f"![{cap}]({stem}.png)", "", f"*{cap}* (data: CSV files in this folder)", ""]
@@ -323,6 +456,21 @@ def write_report(s, r):
         json.dump(r, f, indent=1)
     with open(os.path.join(s.out, "report.html"), "w") as f:
         f.write(to_html(md, s.out))
+
+
+def table_row(e, linear_frequency):
+    """One row of the motion table (check_study.py rebuilds it from limit_cycles.json)."""
+    amp = f"{1e3 * e['amplitude']:.3f}"
+    if e["outcome"] == "irregular":
+        amp = f"{1e3 * e['amplitude_min']:.3f} to {1e3 * e['amplitude_max']:.3f}"
+    lin = "" if linear_frequency is None else f"{linear_frequency:.3f}"
+    return (f"| {e['speed']:g} | {1e3 * e['initial_y']:g} | {MOTION[e['outcome']]} | {amp} | {e['frequency']:.3f} | "
+            f"{lin} | {e['flange_strikes']} | {e['time']:.1f} |")
+
+
+def no_impulse_row(v, j):
+    return (f"| {v} m/s | {TERMINATION[j['termination']]} | {j['termination_time']:.4f} | {0.0 - j['impact_energy']:.1f} | "
+            f"{j['max_LV']['left']:.3f} | {j['max_LV']['right']:.3f} |")
 
 
 def to_html(md, folder):

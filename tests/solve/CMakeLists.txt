@@ -1,1 +1,1 @@
-target_sources(wheelset_unit_tests PRIVATE integrator_test.cpp integrator_reuse_test.cpp)
+target_sources(wheelset_unit_tests PRIVATE integrator_test.cpp integrator_reuse_test.cpp simulate_extrema_test.cpp)

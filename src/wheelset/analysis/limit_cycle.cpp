@@ -193,9 +193,9 @@ CycleVerdict CycleDetector::verdict() const {
   for (const Cycle& c : cycles_)
     if (c.t >= opt_.min_time) late.push_back(&c);
   if (cycles_.empty()) {
-    if (n_ > 0 && recent_abs_ < opt_.decay_amplitude) {
+    if (n_ > 0 && t0_ >= opt_.min_time && recent_abs_ < opt_.decay_amplitude) {
       v.outcome = CycleOutcome::decay;
-      v.message = fmt::format("no oscillation, and |y| stayed below {:g} m", opt_.decay_amplitude);
+      v.message = fmt::format("no oscillation, and |y| stayed below {:g} m for {:g} s", opt_.decay_amplitude, t0_);
     } else {
       v.message = "no complete oscillation";
     }

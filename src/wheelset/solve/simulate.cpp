@@ -196,13 +196,13 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     if (why) stop_reason = std::move(*why);
     return !why;
   };
-  // An output sample interpolated in a step that holds an event (before_root) is written but not taken into the
-  // extrema: that step's interpolant spans the contact change (docs/outputs.md).
-  auto emit = [&](double t, bool before_root = false) {
+  // An output sample interpolated in a step that holds an event is written but not taken into the extrema
+  // (in_extrema false): that step's interpolant spans the contact change (docs/outputs.md).
+  auto emit = [&](double t, bool in_extrema = true) {
     sample.t = t;
     sample.x = x;
     if (!ode.eval(t, x.data(), dx.data(), sample.e)) return false;
-    if (!before_root) record(x.data(), sample.e);
+    if (in_extrema) record(x.data(), sample.e);
     on_sample(sample);
     return true;
   };
@@ -404,8 +404,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
           if (Nw >= 0) continue;
           const char* wheel = w == 0 ? "left" : "right";
           res.events.push_back({t, "wheel_lift", wheel});
-          record(x.data(), at_event);
-          emit(t);
+          emit(t, false);  // (the force the contact would need: in the time series, not in the extrema)
           return finish(Termination::wheel_lift, t,
                         fmt::format("the {} wheel's normal force would be {:.1f} kN after the contact change at "
                                     "t = {:.6f} s: the wheel lifts", wheel, Nw / 1e3, t));
@@ -419,7 +418,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
       integ.reset(t, x);
       continue;
     }
-    if (!emit(t, r.before_root))
+    if (!emit(t, !r.before_root))
       return finish(Termination::model_failure, t, "the normal-force iteration failed at an output time");
     if (t >= opt.end_time) return finish(Termination::end_time, t, "reached the end time");
     ++k;
