@@ -412,10 +412,10 @@ def write_report(s, r):
                  f"{g['max_contact_angle']['left'] * 57.29577951308232:.2f}°.")
     linear = {h["speed"]: h["frequency"] for h in r["linear_at_table_speeds"]["hunting"]}
     lines += ["", "## What the motion does (runs of a fixed distance from several initial offsets)", "",
-              "Classification (docs/model.md §11): a *limit cycle* repeats its amplitude, period and offset 4 times "
+              "Classification (docs/model.md §8): a *limit cycle* repeats its amplitude, period and offset 4 times "
               "within 0.2 %; *decays* needs the amplitude to fall in each of 4 cycles to below 10 µm; *still growing* "
               "is a run that ends with the amplitude rising in each of its last 4 cycles; *irregular*, 8 cycles after "
-              "the first second that neither repeat nor rise or fall steadily; otherwise *not settled*.", "",
+              "the first second that neither repeat nor rise or fall steadily and turn back and forth; otherwise *not settled*.", "",
               "| speed [m/s] | initial y [mm] | motion | amplitude [mm] | frequency [Hz] | linear frequency [Hz] | "
               "flange strikes | decided at [s] |", "|---|---|---|---|---|---|---|---|"]
     for e in r["limit_cycles"]:

@@ -186,6 +186,28 @@ void CycleDetector::check() {
   decided_ = true;
 }
 
+// How often the amplitude or the period of the last irregular_cycles cycles turns from rising to falling or back
+// (changes within the tolerance do not count): a transient that settles onto a cycle turns at most once.
+int CycleDetector::turns() const {
+  const auto n = static_cast<int>(cycles_.size());
+  const int first = std::max(1, n - opt_.irregular_cycles);
+  int turns = 0;
+  for (auto get : {+[](const Cycle& c) { return c.amplitude; }, +[](const Cycle& c) { return c.period; }}) {
+    double scale = 0;
+    for (int k = first - 1; k < n; ++k) scale = std::max(scale, get(cycles_[static_cast<std::size_t>(k)]));
+    int last_sign = 0, count = 0;
+    for (int k = first; k < n; ++k) {
+      const double d = get(cycles_[static_cast<std::size_t>(k)]) - get(cycles_[static_cast<std::size_t>(k - 1)]);
+      if (std::abs(d) <= opt_.tolerance * scale) continue;
+      const int sign = d > 0 ? 1 : -1;
+      if (last_sign != 0 && sign != last_sign) ++count;
+      last_sign = sign;
+    }
+    turns = std::max(turns, count);
+  }
+  return turns;
+}
+
 CycleVerdict CycleDetector::verdict() const {
   if (decided_) return verdict_;
   CycleVerdict v;
@@ -224,11 +246,15 @@ CycleVerdict CycleDetector::verdict() const {
   } else if (monotone(-1)) {
     v.message = fmt::format("still decaying: the amplitude fell in each of the last {} cycles, to {:.4g} m (decay "
                             "below {:g} m)", opt_.repeats, last.amplitude, opt_.decay_amplitude);
-  } else if (static_cast<int>(late.size()) >= opt_.irregular_cycles) {
+  } else if (static_cast<int>(late.size()) >= opt_.irregular_cycles && turns() >= 2) {
     v.outcome = CycleOutcome::irregular;
     v.message = fmt::format("{} cycles after {:g} s neither repeat (within {:g} %, up to {} oscillations) nor rise "
-                            "or fall steadily: amplitudes {:.4g} to {:.4g} m", late.size(), opt_.min_time,
+                            "or fall steadily (their amplitude or period turns back and forth): amplitudes {:.4g} to "
+                            "{:.4g} m", late.size(), opt_.min_time,
                             100 * opt_.tolerance, opt_.max_period_cycles, v.amplitude_min, v.amplitude_max);
+  } else if (static_cast<int>(late.size()) >= opt_.irregular_cycles) {
+    v.message = fmt::format("settling: the last cycles do not repeat within {:g} % yet, and their amplitude and period "
+                            "turn back and forth less than twice", 100 * opt_.tolerance);
   } else {
     v.message = fmt::format("{} cycles after {:g} s: too few to classify (irregular needs {})", late.size(),
                             opt_.min_time, opt_.irregular_cycles);

@@ -25,7 +25,8 @@ struct LimitCycleOptions {
   double decay_amplitude = 1e-5; ///< amplitude below which a falling motion has decayed [m]
   double hysteresis = 1e-6;      ///< a peak counts once the motion has turned back by this much [m]
   double min_time = 1.0;         ///< no verdict from the cycles that end before this time [s] (transients)
-  int irregular_cycles = 8;      ///< cycles after min_time without repetition or trend that make the motion irregular
+  int irregular_cycles = 8;      ///< cycles after min_time without repetition or trend, whose amplitude or period
+                                 ///< turns back and forth at least twice, make the motion irregular
 };
 
 /// One oscillation of y, from one upward crossing of its midline to the next.
@@ -63,6 +64,7 @@ class CycleDetector {
  private:
   void check();
   CycleVerdict repeating(int p) const;
+  int turns() const;
   LimitCycleOptions opt_;
   int n_ = 0;
   double t0_ = 0, y0_ = 0, d0_ = 0;  // the previous point
