@@ -117,16 +117,25 @@ def main():
     r["linear_at_table_speeds"] = s.tool("linear hunting frequencies", ["stability", cg, "--speeds",
                                                                         ",".join(f"{v:g}" for v in lc_speeds)])
     cycles = json.load(open(os.path.join(a.out, "limit_cycles", "limit_cycles.json")))
-    fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    speeds = sorted({e["speed"] for e in cycles})
+    offsets = sorted({e["initial_y"] for e in cycles})
+    markers = dict(zip(offsets, "osD^v<>"))
+    cmap = plt.cm.viridis
+    colour = {v: cmap(i / max(1, len(speeds) - 1)) for i, v in enumerate(speeds)}
     for e in cycles:
         amp = [1e3 * c[1] for c in e["cycles"]]
         if len(amp) > 1:
-            ax.plot(amp[:-1], amp[1:], ".", ms=4, label=f"{e['speed']:g} m/s from {1e3 * e['initial_y']:g} mm")
+            ax.plot(amp[:-1], amp[1:], markers[e["initial_y"]], color=colour[e["speed"]], ms=3.5, mfc="none", ls="")
     lim = [0, 8.5]
     ax.plot(lim, lim, "k:", lw=0.8)
     ax.set_xlabel("amplitude of cycle k [mm]"); ax.set_ylabel("amplitude of cycle k+1 [mm]"); ax.grid(alpha=0.3)
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=6, ncol=2, loc="upper left")
+    for y0, m in markers.items():
+        ax.plot([], [], m, color="0.3", mfc="none", ls="", label=f"from {1e3 * y0:g} mm")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.25, 1.0))
+    if speeds:
+        sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(min(speeds), max(speeds)))
+        fig.colorbar(sm, ax=ax, label="speed [m/s]")
     ax.set_title("Return map of the cycle amplitudes")
     s.save(fig, "return_map", "Return map: each cycle's amplitude against the previous one for every run of the table. "
            "A limit cycle is a point on the diagonal (8 mm: the flange clearance); growth climbs above it; an "
@@ -232,16 +241,16 @@ def main():
     d_ = os.path.join(a.out, "run_110")
     r["run_110"] = s.tool("wheel-climb run at 110 m/s", ["run", wl, "--out", d_] + s.end_time(2.0))
     d110, _ = read_csv(os.path.join(d_, "timeseries.csv"))
-    fig, axs = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
+    fig, axs = plt.subplots(4, 1, figsize=(10, 10), sharex=True)
     axs[0].plot(d110["t"], [1e3 * y for y in d110["y"]], color=CASE_COLOUR[110]); axs[0].set_ylabel("y [mm]")
     nl, nr = wheel_normal_forces(d110)
     axs[1].plot(d110["t"], [n / 1e3 for n in nl], label="left wheel")
     axs[1].plot(d110["t"], [n / 1e3 for n in nr], label="right wheel"); axs[1].set_ylabel("normal force [kN]")
-    axs[1].legend(fontsize=8, loc="lower right")
+    axs[1].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
     axs[2].plot(d110["t"], d110["LV_left"], label="L/V left")
     axs[2].plot(d110["t"], d110["LV_right"], label="L/V right")
     axs[2].plot(d110["t"], d110["nadal_limit"], "k--", label="Nadal limit (flanging wheel)")
-    axs[2].set_ylabel("L/V [-]"); axs[2].legend(fontsize=8, loc="center right")
+    axs[2].set_ylabel("L/V [-]"); axs[2].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
     axs[3].plot(d110["t"], d110["spin_rate"], color=CASE_COLOUR[110]); axs[3].set_ylabel("spin rate [rad/s]")
     axs[3].set_xlabel("time [s]")
     for ax in axs:

@@ -38,3 +38,13 @@ gtest_discover_tests(wheelset_validation_tests PROPERTIES LABELS validation DISC
 add_test(NAME study_quick_artefacts
   COMMAND sh -c "/usr/bin/python3 '${PROJECT_SOURCE_DIR}/scripts/study.py' --quick --out '${CMAKE_CURRENT_BINARY_DIR}/study_quick' --exe '$<TARGET_FILE:wheelset_cli>' && /usr/bin/python3 '${PROJECT_SOURCE_DIR}/scripts/check_study.py' '${CMAKE_CURRENT_BINARY_DIR}/study_quick'")
 set_tests_properties(study_quick_artefacts PROPERTIES LABELS study TIMEOUT 300)
+
+# The regression tier (label "regression"): the paper's cases and the examples against blessed outputs
+# (tests/regression/blessed, re-blessed with scripts/regression.py bless; tolerances in that script).
+add_test(NAME regression_blessed_outputs
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/scripts/regression.py" check --exe "$<TARGET_FILE:wheelset_cli>")
+set_tests_properties(regression_blessed_outputs PROPERTIES LABELS regression TIMEOUT 300)
+
+# The layering check: a lower layer never includes a higher one (scripts/check_layers.py says the order).
+add_test(NAME layering_check COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/scripts/check_layers.py" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(layering_check PROPERTIES LABELS unit)

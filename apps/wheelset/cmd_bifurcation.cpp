@@ -10,7 +10,7 @@
 #include "ranges.hpp"
 #include "wheelset/analysis/limit_cycle.hpp"
 #include "wheelset/core/error.hpp"
-#include "wheelset/io/atomic_file.hpp"
+#include "wheelset/core/atomic_file.hpp"
 #include "wheelset/io/run_output.hpp"
 
 namespace wheelset::cli {
@@ -80,8 +80,8 @@ void run(const BifurcationCliOptions& o) {
     result[name] = std::move(list);
   }
   if (!o.out.empty()) {
-    io::write_file_atomic(std::filesystem::path(o.out) / "bifurcation.csv", csv);
-    io::write_file_atomic(std::filesystem::path(o.out) / "bifurcation.json", result.dump(1) + "\n");
+    core::write_file_atomic(std::filesystem::path(o.out) / "bifurcation.csv", csv);
+    core::write_file_atomic(std::filesystem::path(o.out) / "bifurcation.json", result.dump(1) + "\n");
   }
   if (o.json) {
     for (const char* name : {"down", "up"})

@@ -7,7 +7,7 @@
 #include "commands.hpp"
 #include "wheelset/contact/creep_law.hpp"
 #include "wheelset/core/error.hpp"
-#include "wheelset/io/atomic_file.hpp"
+#include "wheelset/core/atomic_file.hpp"
 
 namespace wheelset::cli {
 namespace {
@@ -69,7 +69,7 @@ void run(const CreepOptions& o) {
     const CreepForce f = law->evaluate(s, c);
     csv += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", s.xi, s.eta, s.phi, f.Fx, f.Fy, f.Mz);
   }
-  io::write_file_atomic(o.out, csv);
+  core::write_file_atomic(o.out, csv);
   if (o.json) fmt::print("{}\n", nlohmann::json{{"law", o.law}, {"file", o.out}, {"points", o.points}}.dump());
   else fmt::print("wrote {} points to {}\n", o.points, o.out);
 }

@@ -13,11 +13,12 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "ranges.hpp"
 #include "wheelset/core/error.hpp"
 #include "wheelset/geometry/conicity.hpp"
 #include "wheelset/geometry/contact_search.hpp"
 #include "wheelset/geometry/side_table.hpp"
-#include "wheelset/io/atomic_file.hpp"
+#include "wheelset/core/atomic_file.hpp"
 #include "wheelset/io/case_geometry.hpp"
 #include "wheelset/io/toml_reader.hpp"
 #include "wheelset/profile/parametric.hpp"
@@ -53,27 +54,6 @@ struct GeometryOptions {
   bool json = false, plot = false;
 };
 
-std::string data_dir() { return WHEELSET_SOURCE_DIR "/data/profiles"; }
-
-bool pre_inclined(const std::string& name) { return name == "uic60-1in40" || name == "en15302-a"; }
-
-/// The command's built-in wheels beyond those of docs/cases.md (io::builtin_wheel), also accepted as a case file's
-/// wheel values here.
-std::optional<profile::Profile> extra_wheel(const std::string& v) {
-  if (v.rfind("cone:", 0) == 0) return profile::cone_wheel(std::stod(v.substr(5)));
-  if (v.size() == 9 && v.rfind("en15302-", 0) == 0)  // en15302-a, -b, -h, -i
-    return profile::read_profile(data_dir() + fmt::format("/wheel_EN15302_ref{}.txt", static_cast<char>(std::toupper(static_cast<unsigned char>(v[8])))));
-  return std::nullopt;
-}
-
-/// The command's built-in rails beyond those of docs/cases.md (io::builtin_rail), also accepted as a case file's
-/// rail values here.
-std::optional<profile::Profile> extra_rail(const std::string& v) {
-  if (v == "knife-edge") return profile::knife_edge_rail();
-  if (v == "uic60-1in40") return profile::read_profile(data_dir() + "/rail_UIC60_MBench_v3_canted_1in40.txt");
-  if (v == "en15302-a") return profile::read_profile(data_dir() + "/rail_EN15302_refA.txt");
-  return std::nullopt;
-}
 
 profile::ReadOptions read_options(const FileOptions& f, profile::ProfileKind kind) {
   profile::ReadOptions o;
@@ -88,35 +68,28 @@ profile::ReadOptions read_options(const FileOptions& f, profile::ProfileKind kin
 
 profile::Profile wheel_profile(const std::string& v, const FileOptions& f) {
   if (auto p = io::builtin_wheel(v)) return std::move(*p);
-  if (auto p = extra_wheel(v)) return std::move(*p);
   if (!std::filesystem::exists(v))
-    throw InputError(fmt::format("wheel '{}': neither a built-in wheel (s1002, aar-1in20, cone-1in20, cone-1in40, "
-                                 "cone:<taper>, en15302-a/b/h/i) nor an existing file",
-                                 v));
+    throw InputError(fmt::format("wheel '{}': neither a built-in wheel ({}) nor an existing file", v,
+                                 io::builtin_wheel_names()));
   return profile::read_profile(v, read_options(f, profile::ProfileKind::wheel));
 }
 
 profile::Profile rail_profile(const std::string& v, const FileOptions& f) {
   if (auto p = io::builtin_rail(v)) return std::move(*p);
-  if (auto p = extra_rail(v)) return std::move(*p);
   if (!std::filesystem::exists(v))
-    throw InputError(fmt::format("rail '{}': neither a built-in rail (136re, 132re, uic60-1in40, en15302-a, "
-                                 "knife-edge) nor an existing file",
-                                 v));
+    throw InputError(fmt::format("rail '{}': neither a built-in rail ({}) nor an existing file", v,
+                                 io::builtin_rail_names()));
   return profile::read_profile(v, read_options(f, profile::ProfileKind::rail));
 }
 
 double parse_inclination(const std::string& s) {
   if (s == "none" || s == "0") return 0;
   if (const auto c = s.find(':'); c != std::string::npos) {
-    const double a = std::stod(s.substr(0, c)), b = std::stod(s.substr(c + 1));
+    const double a = parse_number(s.substr(0, c), "--inclination"), b = parse_number(s.substr(c + 1), "--inclination");
     if (!(a > 0 && b > 0)) throw InputError(fmt::format("--inclination '{}': expected 1:N with N > 0", s));
     return std::atan(a / b);
   }
-  std::size_t pos = 0;
-  const double v = std::stod(s, &pos);
-  if (pos != s.size()) throw InputError(fmt::format("--inclination '{}': expected 1:N, none, or radians", s));
-  return v;
+  return parse_number(s, "--inclination");
 }
 
 /// The set-up and table options before the table is built, with the flange-back spacing or clearance asked for.
@@ -137,10 +110,6 @@ Setup case_setup(const GeometryOptions& o) {
   if (!g) throw InputError(fmt::format("{}: no [geometry] section", o.case_file));
   io::Section& s = *g;
   io::ProfileLookup lookup;
-  lookup.wheel = extra_wheel;
-  lookup.rail = extra_rail;
-  lookup.wheel_names = {"cone:<taper>", "en15302-a/b/h/i"};
-  lookup.rail_names = {"uic60-1in40", "en15302-a", "knife-edge"};
   lookup.wheel_file = read_options(o.wheel_file, profile::ProfileKind::wheel);
   lookup.rail_file = read_options(o.rail_file, profile::ProfileKind::rail);
   io::GeometryDescription d = io::read_geometry_description(s, lookup);
@@ -174,7 +143,7 @@ Setup command_line_setup(GeometryOptions& o) {
   u.in.wheel = {wheel_profile(wl, o.wheel_file), wheel_profile(wr, o.wheel_file)};
   u.in.rail = {rail_profile(u.rail_left, o.rail_file), rail_profile(u.rail_right, o.rail_file)};
   u.in.r0 = {std::isnan(o.r0_left) ? o.r0 : o.r0_left, std::isnan(o.r0_right) ? o.r0 : o.r0_right};
-  if (o.inclination.empty()) o.inclination = pre_inclined(u.rail_left) || pre_inclined(u.rail_right) ? "none" : "1:40";
+  if (o.inclination.empty()) o.inclination = io::builtin_rail_inclined(u.rail_left) || io::builtin_rail_inclined(u.rail_right) ? "none" : "1:40";
   u.in.inclination = parse_inclination(o.inclination);
   return u;
 }
@@ -266,7 +235,7 @@ int run(GeometryOptions o) {
   // Outputs.
   const std::filesystem::path dir(o.out);
   table.write_csv(dir / "contact_table.csv");
-  io::write_file_atomic(dir / "conicity.csv", con_csv);
+  core::write_file_atomic(dir / "conicity.csv", con_csv);
   std::string prof = "# profiles for the figures: wheels in their local frame (t from the taping line, field side +, z "
                      "up from the taping-line level); rails in the track frame (y left, z up, rail top at 0)\n"
                      "side,kind,x [m],z [m]\n";
@@ -277,7 +246,7 @@ int run(GeometryOptions o) {
     const double u0 = track.rail_u_min(s), u1 = track.rail_u_max(s);
     for (double u = u0; u <= u1; u += 2e-4) prof += fmt::format("{},rail,{:.9g},{:.9g}\n", geometry::to_string(s), u, track.rail(s, u, h).eta);
   }
-  io::write_file_atomic(dir / "profiles.csv", prof);
+  core::write_file_atomic(dir / "profiles.csv", prof);
 
   const double total_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   j["flange_contact_y"] = side_json(table, &geometry::SideEvents::flange_onset_y);
@@ -310,7 +279,7 @@ int run(GeometryOptions o) {
   j["setup"] = track.describe();
   j["files"] = {(dir / "contact_table.csv").string(), (dir / "conicity.csv").string(), (dir / "profiles.csv").string(),
                 (dir / "summary.json").string()};
-  io::write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+  core::write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
   if (o.plot) run_script("plot_geometry.py", dir);
   if (o.json) {
     fmt::print("{}\n", j.dump());

@@ -11,7 +11,7 @@
 #include "ranges.hpp"
 #include "wheelset/analysis/limit_cycle.hpp"
 #include "wheelset/core/error.hpp"
-#include "wheelset/io/atomic_file.hpp"
+#include "wheelset/core/atomic_file.hpp"
 #include "wheelset/io/case_file.hpp"
 #include "wheelset/io/run_output.hpp"
 
@@ -93,8 +93,8 @@ void run(const LimitCycleCliOptions& o) {
                        v.period_cycles, r.time, r.max_abs_y, r.max_LV, r.flange_strikes);
   }
   if (!o.out.empty()) {
-    io::write_file_atomic(std::filesystem::path(o.out) / "limit_cycles.csv", csv);
-    io::write_file_atomic(std::filesystem::path(o.out) / "limit_cycles.json", file.dump(1) + "\n");
+    core::write_file_atomic(std::filesystem::path(o.out) / "limit_cycles.csv", csv);
+    core::write_file_atomic(std::filesystem::path(o.out) / "limit_cycles.json", file.dump(1) + "\n");
   }
   if (o.json) {
     fmt::print("{}\n", list.dump());

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "wheelset/io/atomic_file.hpp"
+#include "wheelset/core/atomic_file.hpp"
 #include "wheelset/io/case_file.hpp"
 #include "wheelset/io/run_output.hpp"
 
@@ -37,8 +37,8 @@ int run(const RunOptions& o) {
   summary["title"] = c.title;
   summary["overrides"] = o.set;
   const std::filesystem::path dir(o.out);
-  io::write_file_atomic(dir / "timeseries.csv", csv);
-  io::write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
+  core::write_file_atomic(dir / "timeseries.csv", csv);
+  core::write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
   if (o.plot) run_script("plot_run.py", dir);
   if (o.json) {
     fmt::print("{}\n", summary.dump());

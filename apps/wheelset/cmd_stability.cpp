@@ -7,7 +7,7 @@
 #include "ranges.hpp"
 #include "wheelset/analysis/stability.hpp"
 #include "wheelset/core/error.hpp"
-#include "wheelset/io/atomic_file.hpp"
+#include "wheelset/core/atomic_file.hpp"
 #include "wheelset/io/case_file.hpp"
 
 namespace wheelset::cli {
@@ -28,9 +28,13 @@ void run(const StabilityOptions& o) {
 
   std::string csv = fmt::format("# wheelset stability of {} ({} linear analysis)\n", o.case_file, o.method);
   csv += "speed [m/s],mode [-],real [1/s],imag [1/s],frequency [Hz],damping_ratio [-],hunting [-]\n";
-  nlohmann::json hunting = nlohmann::json::array();
+  nlohmann::json hunting = nlohmann::json::array(), failed = nlohmann::json::array();
   for (double v : speeds) {
     const analysis::StabilityPoint p = analysis::stability_at(f, v);
+    if (!p.ok) {  // that speed's outcome; the other speeds are kept
+      failed.push_back({{"speed", v}, {"message", p.message}});
+      continue;
+    }
     int i = 0;
     for (const analysis::Mode& m : p.modes) {
       const bool h = p.has_hunting && m.eigenvalue == p.hunting.eigenvalue;
@@ -47,16 +51,19 @@ void run(const StabilityOptions& o) {
                    {"critical_speed", cs.found ? nlohmann::json(cs.speed) : nlohmann::json()},
                    {"critical_frequency", cs.found ? nlohmann::json(cs.frequency) : nlohmann::json()},
                    {"message", cs.message},
-                   {"hunting", hunting}};
+                   {"hunting", hunting},
+                   {"failed", failed}};
   if (!o.out.empty()) {
-    io::write_file_atomic(std::filesystem::path(o.out) / "eigenvalues.csv", csv);
-    io::write_file_atomic(std::filesystem::path(o.out) / "stability.json", j.dump(2) + "\n");
+    core::write_file_atomic(std::filesystem::path(o.out) / "eigenvalues.csv", csv);
+    core::write_file_atomic(std::filesystem::path(o.out) / "stability.json", j.dump(2) + "\n");
     if (o.plot) run_script("plot_stability.py", o.out);
   }
   if (o.json) {
     fmt::print("{}\n", j.dump());
   } else {
     fmt::print("{} ({} linear analysis)\n", cs.message, o.method);
+    for (const auto& e : failed)
+      fmt::print("at {} m/s: no result ({})\n", e["speed"].get<double>(), e["message"].get<std::string>());
     if (cs.found) fmt::print("critical speed {:.3f} m/s, hunting frequency {:.3f} Hz\n", cs.speed, cs.frequency);
   }
 }

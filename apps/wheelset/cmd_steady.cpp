@@ -9,7 +9,7 @@
 #include "ranges.hpp"
 #include "wheelset/analysis/steady_state.hpp"
 #include "wheelset/core/error.hpp"
-#include "wheelset/io/atomic_file.hpp"
+#include "wheelset/core/atomic_file.hpp"
 #include "wheelset/io/case_file.hpp"
 
 namespace wheelset::cli {
@@ -128,7 +128,7 @@ void run(const SteadyOptions& o) {
                            s.e.contact[1].geometry.flange ? 1 : 0);
       }
   }
-  io::write_file_atomic(o.out, csv);
+  core::write_file_atomic(o.out, csv);
   const std::size_t n = radii.size() * outer * yaws.size();
   if (o.json) fmt::print("{}\n", nlohmann::json{{"file", o.out}, {"points", n}, {"not_converged", failed}}.dump());
   else if (mode != dynamics::ContactMode::single)

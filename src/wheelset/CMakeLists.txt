@@ -1,5 +1,5 @@
 # The physics library. Each area adds its sources with target_sources() in its own CMakeLists.txt,
-# so that areas can grow independently; lower areas never include higher ones (docs/design.md).
+# so that areas can grow independently; lower areas never include higher ones (scripts/check_layers.py, a test, says the order).
 add_library(wheelset_lib)
 add_library(wheelset::wheelset ALIAS wheelset_lib)
 set_target_properties(wheelset_lib PROPERTIES OUTPUT_NAME wheelset)
@@ -9,7 +9,8 @@ target_link_libraries(wheelset_lib
   PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
   PRIVATE wheelset_warnings)
-target_compile_definitions(wheelset_lib PUBLIC WHEELSET_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(wheelset_lib PUBLIC WHEELSET_VERSION="${PROJECT_VERSION}"
+  PRIVATE WHEELSET_DATA_DIR="${WHEELSET_DATA_DIR}")  # the shipped profiles behind built-in names (io/case_geometry)
 
 add_subdirectory(core)
 add_subdirectory(contact)

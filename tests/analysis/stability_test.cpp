@@ -1,4 +1,4 @@
-// Linear stability cross-checks (design.md example 12): the numerical linearisation of the non-linear model on the
+// Linear stability cross-checks: the numerical linearisation of the non-linear model on the
 // exact cone-on-knife-edge geometry against (a) the closed-form 2-DOF critical speed of spec §8.3 and (b) the
 // critical speeds of an independent prototype of the spec (§0.4: Table 1 wheelset, W = 89,457 N, 1:20 cone,
 // 0.254 m rail crown for the Hertz ellipse, Kalker linear creep with coefficients frozen at the static load).

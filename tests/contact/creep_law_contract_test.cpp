@@ -1,4 +1,4 @@
-// One contract suite over every creep law (design.md example 9): zero creepage gives zero force, forces are odd
+// One contract suite over every creep law: zero creepage gives zero force, forces are odd
 // in the creepages, |F| <= mu N, the small-creepage slope equals Kalker's linear coefficients, and large
 // creepage saturates at mu N. Each law states which linear slopes it reproduces and to what tolerance.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Reference problems for the non-linear wheelset model (design.md example 10), on the exact cone-on-knife-edge
+// Reference problems for the non-linear wheelset model, on the exact cone-on-knife-edge
 // geometry of cone_knife_edge.hpp.
 #include "wheelset/dynamics/model.hpp"
 

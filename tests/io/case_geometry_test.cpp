@@ -2,6 +2,7 @@
 // of `wheelset geometry`, and errors naming file, line, column and key.
 #include "wheelset/io/case_geometry.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -111,26 +112,31 @@ TEST(CaseGeometry, ErrorsNameFileLineColumnAndKey) {
   m = error_of("[geometry]\nrail = \"no_such_rail\"\n");
   EXPECT_NE(m.find("case.toml:2:"), std::string::npos) << m;
   EXPECT_NE(m.find("geometry.rail"), std::string::npos) << m;
-  EXPECT_NE(m.find("136re, 132re)"), std::string::npos) << m;
+  EXPECT_NE(m.find("136re, 132re, uic60-1in40, en15302-a, knife-edge)"), std::string::npos) << m;
   m = error_of("[geometry]\ngauge_dept = 0.014\n");
   EXPECT_NE(m.find("unknown key 'geometry.gauge_dept'"), std::string::npos) << m;
 }
 
-TEST(CaseGeometry, LookupAddsBuiltInsAndListsThemInTheError) {
-  ProfileLookup l;
-  int asked = 0;
-  l.rail = [&](const std::string& name) -> std::optional<profile::Profile> {
-    ++asked;
-    if (name == "knife-edge") return profile::knife_edge_rail();
-    return std::nullopt;
-  };
-  l.rail_names = {"knife-edge"};
-  const GeometryDescription d = describe("[geometry]\nrail = \"knife-edge\"\nrail_right = \"136re\"\n", l);
-  EXPECT_EQ(d.rail_names[0], "knife-edge");
-  EXPECT_EQ(asked, 1);  // the built-ins of docs/cases.md come first
-  const std::string m = error_of("[geometry]\nrail_left = \"nothing\"\n", l);
+TEST(CaseGeometry, ACaseFileAcceptsEveryBuiltInProfileOfTheCommandLine) {
+  // One registry (io::builtin_wheel/rail) for case files and `wheelset geometry`: before, uic60-1in40 and the
+  // EN 15302 profiles were refused in a case file.
+  for (const char* w : {"aar-1in20", "s1002", "cone-1in20", "cone-1in40", "cone:0.0625", "en15302-a", "en15302-b",
+                        "en15302-h", "en15302-i"}) {
+    const GeometryDescription d = describe(fmt::format("[geometry]\nwheel = \"{}\"\n", w));
+    EXPECT_EQ(d.wheel_names[0], w);
+  }
+  for (const char* r : {"136re", "132re", "uic60-1in40", "en15302-a", "knife-edge"}) {
+    const GeometryDescription d = describe(fmt::format("[geometry]\nrail = \"{}\"\n", r));
+    EXPECT_EQ(d.rail_names[1], r);
+  }
+  // Rails drawn inclined are not inclined again by default; the others get 1:40.
+  EXPECT_EQ(describe("[geometry]\nrail = \"uic60-1in40\"\n").setup.inclination, 0.0);
+  EXPECT_NEAR(describe("[geometry]\nrail = \"136re\"\n").setup.inclination, std::atan(1.0 / 40), 1e-15);
+  std::string m = error_of("[geometry]\nrail_left = \"nothing\"\n");
   EXPECT_NE(m.find("geometry.rail_left"), std::string::npos) << m;
-  EXPECT_NE(m.find("(136re, 132re, knife-edge)"), std::string::npos) << m;
+  EXPECT_NE(m.find("uic60-1in40"), std::string::npos) << m;
+  m = error_of("[geometry]\nwheel = \"cone:abc\"\n");
+  EXPECT_NE(m.find("cone:abc"), std::string::npos) << m;
 }
 
 }  // namespace

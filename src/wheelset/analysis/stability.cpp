@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "wheelset/core/error.hpp"
 
@@ -130,8 +131,14 @@ StabilityPoint stability_at(const ModelFactory& f, double speed) {
   const WheelsetModel m = f.at_speed(speed);
   StabilityPoint p;
   p.speed = speed;
-  p.equilibrium = find_equilibrium(m, std::vector<double>(static_cast<std::size_t>(m.state_size()), 0.0));
-  p.modes = modes(jacobian(m, p.equilibrium));
+  try {
+    p.equilibrium = find_equilibrium(m, std::vector<double>(static_cast<std::size_t>(m.state_size()), 0.0));
+    p.modes = modes(jacobian(m, p.equilibrium));
+  } catch (const DomainError& e) {  // this speed's outcome, not the end of a sweep
+    p.ok = false;
+    p.message = e.what();
+    return p;
+  }
   p.has_hunting = hunting_mode(p.modes, p.hunting);
   return p;
 }
@@ -141,36 +148,60 @@ CriticalSpeed critical_speed(const ModelFactory& f, double from, double to, int 
   if (!(to > from)) throw InputError(fmt::format("speed range {}:{} m/s must increase", from, to));
   if (n < 2) throw InputError("the speed grid needs at least 2 speeds");
   require_positive(tolerance, "critical-speed tolerance", "m/s");
-  auto growth = [&](double v) {
+  // The hunting mode's growth rate at v; nullopt where the equilibrium or the linearisation failed.
+  auto growth = [&](double v) -> std::optional<double> {
     const StabilityPoint p = stability_at(f, v);
+    if (!p.ok) return std::nullopt;
     return p.has_hunting ? p.hunting.eigenvalue.real() : -1e300;
   };
   CriticalSpeed c;
-  double v0 = from, g0 = growth(from);
-  if (g0 >= 0) {
-    c.message = fmt::format("the hunting mode is unstable already at the lowest speed, {} m/s", from);
+  // Grid points that fail are skipped: the bracket runs from the last speed that worked.
+  int k = 0;
+  std::optional<double> g0;
+  double v0 = from;
+  for (; k < n && !g0; ++k) {
+    v0 = from + (to - from) * k / (n - 1);
+    g0 = growth(v0);
+  }
+  if (!g0) {
+    c.message = fmt::format("the equilibrium could not be found at any speed from {} to {} m/s", from, to);
     return c;
   }
-  for (int k = 1; k < n; ++k) {
+  if (*g0 >= 0) {
+    c.message = fmt::format("the hunting mode is unstable already at the lowest speed, {} m/s", v0);
+    return c;
+  }
+  int failed = 0;
+  for (; k < n; ++k) {
     const double v1 = from + (to - from) * k / (n - 1);
-    const double g1 = growth(v1);
-    if (g1 >= 0) {
+    const std::optional<double> g1 = growth(v1);
+    if (!g1) {
+      ++failed;
+      continue;
+    }
+    if (*g1 >= 0) {
       double lo = v0, hi = v1;
       while (hi - lo > tolerance) {
         const double mid = 0.5 * (lo + hi);
-        (growth(mid) >= 0 ? hi : lo) = mid;
+        const std::optional<double> gm = growth(mid);
+        if (!gm) break;  // (the bracket so far is the answer: said in the message below)
+        (*gm >= 0 ? hi : lo) = mid;
       }
       c.found = true;
       c.speed = 0.5 * (lo + hi);
       const StabilityPoint p = stability_at(f, c.speed);
       c.frequency = p.hunting.frequency;
-      c.message = fmt::format("hunting becomes unstable at {:.4f} m/s", c.speed);
+      c.message = hi - lo > tolerance
+                      ? fmt::format("hunting becomes unstable between {:.4f} and {:.4f} m/s (the equilibrium could not "
+                                    "be found at a speed between)", lo, hi)
+                      : fmt::format("hunting becomes unstable at {:.4f} m/s", c.speed);
       return c;
     }
     v0 = v1;
-    g0 = g1;
   }
-  c.message = fmt::format("the hunting mode is stable at every speed up to {} m/s", to);
+  c.message = failed == 0 ? fmt::format("the hunting mode is stable at every speed up to {} m/s", to)
+                           : fmt::format("the hunting mode is stable at every speed where the equilibrium was found, up "
+                                         "to {} m/s ({} of the speeds without an equilibrium)", v0, failed);
   return c;
 }
 

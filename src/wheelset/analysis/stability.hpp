@@ -45,6 +45,8 @@ bool hunting_mode(const std::vector<Mode>& m, Mode& out);
 
 struct StabilityPoint {
   double speed = 0;                 ///< [m/s]
+  bool ok = true;                   ///< false: the equilibrium or the linearisation failed (message says why)
+  std::string message;
   std::vector<double> equilibrium;  ///< state vector
   std::vector<Mode> modes;
   Mode hunting;
@@ -59,6 +61,7 @@ struct ModelFactory {
   dynamics::WheelsetModel at_speed(double speed) const;
 };
 
+/// The linear analysis at one speed; a failed equilibrium or linearisation is that point's outcome (ok = false).
 StabilityPoint stability_at(const ModelFactory& f, double speed);
 
 struct CriticalSpeed {
@@ -69,7 +72,7 @@ struct CriticalSpeed {
 };
 
 /// Smallest speed in [from, to] at which the hunting mode's real part crosses zero, located on a grid of n speeds
-/// and refined by bisection to `tolerance` [m/s].
+/// and refined by bisection to `tolerance` [m/s]. Speeds whose equilibrium fails are skipped.
 CriticalSpeed critical_speed(const ModelFactory& f, double from, double to, int n, double tolerance = 1e-3);
 
 }  // namespace wheelset::analysis

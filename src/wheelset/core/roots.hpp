@@ -1,7 +1,7 @@
 #pragma once
 // Scalar root finding: Brent's method (R. P. Brent, "Algorithms for Minimization without Derivatives", 1973,
 // ch. 4: bisection + secant + inverse quadratic interpolation, guaranteed convergence on a sign change).
-// Not converging is a result, not an exception (design.md example 4).
+// Not converging is a result, not an exception.
 
 #include <cmath>
 #include <limits>

@@ -1,5 +1,5 @@
 #pragma once
-// Constant parameters of the wheelset model (design.md example 3: plain structs, defaults, one comment per field
+// Constant parameters of the wheelset model (plain structs, defaults, one comment per field
 // with meaning, unit and valid range). The case-file reader fills them; the model never changes them.
 // Defaults are the free wheelset of Haque, McGirt & Nagurka (1996), Table 1, where the paper gives a value.
 

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "wheelset/core/error.hpp"
-#include "wheelset/io/atomic_file.hpp"
+#include "wheelset/core/atomic_file.hpp"
 
 namespace wheelset::geometry {
 namespace {
@@ -416,7 +416,7 @@ void ContactTable::write_csv(const std::filesystem::path& path) const {
       out += '\n';
     }
   }
-  io::write_file_atomic(path, out);
+  core::write_file_atomic(path, out);
 }
 
 ContactTable ContactTable::read_csv(const std::filesystem::path& path) {

@@ -1,1 +1,1 @@
-target_sources(wheelset_lib PRIVATE atomic_file.cpp toml_reader.cpp run_output.cpp case_file.cpp case_geometry.cpp)
+target_sources(wheelset_lib PRIVATE toml_reader.cpp run_output.cpp case_file.cpp case_geometry.cpp)

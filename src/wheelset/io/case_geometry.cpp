@@ -17,25 +17,15 @@
 namespace wheelset::io {
 namespace {
 
-std::vector<std::string> builtin_wheels(const ProfileLookup& l) {
-  std::vector<std::string> w = {"aar-1in20", "s1002", "cone-1in20", "cone-1in40"};
-  w.insert(w.end(), l.wheel_names.begin(), l.wheel_names.end());
-  return w;
-}
-std::vector<std::string> builtin_rails(const ProfileLookup& l) {
-  std::vector<std::string> r = {"136re", "132re"};
-  r.insert(r.end(), l.rail_names.begin(), l.rail_names.end());
-  return r;
-}
-
 profile::Profile wheel_profile(Section& s, const std::string& key, const std::string& value, const ProfileLookup& l) {
-  if (auto p = builtin_wheel(value)) return std::move(*p);
-  if (l.wheel)
-    if (auto p = l.wheel(value)) return std::move(*p);
+  try {
+    if (auto p = builtin_wheel(value)) return std::move(*p);
+  } catch (const InputError& e) {  // a malformed cone:<taper>
+    s.fail(key, fmt::format("= \"{}\": {}", value, e.what()));
+  }
   const std::filesystem::path p = s.file_path(key);
   if (!std::filesystem::exists(p))
-    s.fail(key, fmt::format("= \"{}\": neither a built-in wheel ({}) nor an existing file", value,
-                            fmt::join(builtin_wheels(l), ", ")));
+    s.fail(key, fmt::format("= \"{}\": neither a built-in wheel ({}) nor an existing file", value, builtin_wheel_names()));
   profile::ReadOptions o = l.wheel_file;
   o.kind = profile::ProfileKind::wheel;
   return profile::read_profile(p, o);
@@ -43,16 +33,15 @@ profile::Profile wheel_profile(Section& s, const std::string& key, const std::st
 
 profile::Profile rail_profile(Section& s, const std::string& key, const std::string& value, const ProfileLookup& l) {
   if (auto p = builtin_rail(value)) return std::move(*p);
-  if (l.rail)
-    if (auto p = l.rail(value)) return std::move(*p);
   const std::filesystem::path p = s.file_path(key);
   if (!std::filesystem::exists(p))
-    s.fail(key, fmt::format("= \"{}\": neither a built-in rail ({}) nor an existing file", value,
-                            fmt::join(builtin_rails(l), ", ")));
+    s.fail(key, fmt::format("= \"{}\": neither a built-in rail ({}) nor an existing file", value, builtin_rail_names()));
   profile::ReadOptions o = l.rail_file;
   o.kind = profile::ProfileKind::rail;
   return profile::read_profile(p, o);
 }
+
+std::string profile_file(const std::string& name) { return std::string(WHEELSET_DATA_DIR) + "/profiles/" + name; }
 
 }  // namespace
 
@@ -61,14 +50,37 @@ std::optional<profile::Profile> builtin_wheel(const std::string& name) {
   if (name == "s1002") return profile::s1002_wheel();
   if (name == "cone-1in20") return profile::cone_wheel(0.05);
   if (name == "cone-1in40") return profile::cone_wheel(0.025);
+  if (name.rfind("cone:", 0) == 0) {
+    const std::string t = name.substr(5);
+    std::size_t used = 0;
+    double taper = std::nan("");
+    try {
+      taper = std::stod(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (t.empty() || used != t.size() || !std::isfinite(taper) || taper <= 0 || taper >= 1)
+      throw InputError(fmt::format("wheel '{}': the taper after 'cone:' must be a number in (0, 1), got '{}'", name, t));
+    return profile::cone_wheel(taper);
+  }
+  if (name.size() == 9 && name.rfind("en15302-", 0) == 0 && std::string("abhi").find(name[8]) != std::string::npos)
+    return profile::read_profile(profile_file(fmt::format(
+        "wheel_EN15302_ref{}.txt", static_cast<char>(std::toupper(static_cast<unsigned char>(name[8]))))));
   return std::nullopt;
 }
 
 std::optional<profile::Profile> builtin_rail(const std::string& name) {
   if (name == "136re") return profile::arema_136re_rail();
   if (name == "132re") return profile::arema_132re_rail();
+  if (name == "knife-edge") return profile::knife_edge_rail();
+  if (name == "uic60-1in40") return profile::read_profile(profile_file("rail_UIC60_MBench_v3_canted_1in40.txt"));
+  if (name == "en15302-a") return profile::read_profile(profile_file("rail_EN15302_refA.txt"));
   return std::nullopt;
 }
+
+std::string builtin_wheel_names() { return "aar-1in20, s1002, cone-1in20, cone-1in40, cone:<taper>, en15302-a/b/h/i"; }
+std::string builtin_rail_names() { return "136re, 132re, uic60-1in40, en15302-a, knife-edge"; }
+bool builtin_rail_inclined(const std::string& name) { return name == "uic60-1in40" || name == "en15302-a"; }
 
 GeometryDescription read_geometry_description(Section& s, const ProfileLookup& lookup) {
   GeometryDescription d;
@@ -89,7 +101,9 @@ GeometryDescription read_geometry_description(Section& s, const ProfileLookup& l
   in.r0 = {s.positive("r0_left", "m", r0), s.positive("r0_right", "m", r0)};
   in.placement.gauge = s.positive("gauge", "m", 1.4351);
   in.placement.gauge_depth = s.positive("gauge_depth", "m", 0.015875);
-  in.inclination = s.in_range("inclination", "rad", -0.2, 0.2, std::atan(1.0 / 40));
+  // Rails drawn already inclined (uic60-1in40, en15302-a) are not inclined again unless the key says so.
+  const bool drawn_inclined = builtin_rail_inclined(d.rail_names[0]) && builtin_rail_inclined(d.rail_names[1]);
+  in.inclination = s.in_range("inclination", "rad", -0.2, 0.2, drawn_inclined ? 0.0 : std::atan(1.0 / 40));
   geometry::SearchOptions& opt = d.search;
   const double y_range = s.positive("y_range", "m", 0.03);
   opt.y_min = -y_range;

@@ -19,19 +19,21 @@ namespace wheelset::io {
 
 class Section;
 
-/// The built-in profiles of docs/cases.md (aar-1in20, s1002, cone-1in20, cone-1in40; 136re, 132re): the profile for
-/// a name, or nullopt when the name is not one of them.
+/// The one registry of built-in profiles (docs/cases.md), for case files and every command: wheels aar-1in20, s1002,
+/// cone-1in20, cone-1in40, cone:<taper>, en15302-a/b/h/i; rails 136re, 132re, uic60-1in40, en15302-a, knife-edge.
+/// The profile for a name, nullopt when the name is not one of them; InputError for a malformed cone:<taper>.
 std::optional<profile::Profile> builtin_wheel(const std::string& name);
 std::optional<profile::Profile> builtin_rail(const std::string& name);
+/// The names, as listed in errors.
+std::string builtin_wheel_names();
+std::string builtin_rail_names();
+/// Whether a built-in rail profile is already drawn in its inclined position (uic60-1in40, en15302-a).
+bool builtin_rail_inclined(const std::string& name);
 
-/// How the profile keys (wheel, wheel_left, ..., rail_right) are resolved beyond the built-ins of docs/cases.md.
-/// A value is a built-in of docs/cases.md, else one of the extra names here, else a profile file (relative to the
-/// case file). The default resolves the built-ins and files only.
+/// How profile files are read (the kind is set by the reader). A profile value is a built-in name, else a profile
+/// file (relative to the case file).
 struct ProfileLookup {
-  /// Extra built-in profiles: the profile for a name, or nullopt when the name is not one of them.
-  std::function<std::optional<profile::Profile>(const std::string& name)> wheel, rail;
-  std::vector<std::string> wheel_names, rail_names;  ///< the extra names, listed in the error for an unknown one
-  profile::ReadOptions wheel_file, rail_file;        ///< how profile files are read (the kind is set here)
+  profile::ReadOptions wheel_file, rail_file;
 };
 
 /// The parsed [geometry] section, before any table is built.

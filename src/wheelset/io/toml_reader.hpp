@@ -1,6 +1,6 @@
 #pragma once
 // Reading case files (TOML, via toml++) into plain config structs, with errors that name the file, line, column,
-// key, value and unit (design.md example 5). Every section tracks which keys were read; finish() rejects the rest,
+// key, value and unit. Every section tracks which keys were read; finish() rejects the rest,
 // so a misspelt key is an error, not silently ignored. This is the only place that parses text into parameters.
 
 #include <toml++/toml.h>

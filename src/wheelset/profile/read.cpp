@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "wheelset/core/error.hpp"
-#include "wheelset/io/atomic_file.hpp"
+#include "wheelset/core/atomic_file.hpp"
 
 namespace wheelset::profile {
 namespace {
@@ -422,7 +422,7 @@ void write_profile(const std::filesystem::path& path, const Profile& profile, co
   out += "# y_mm z_mm   (y towards the field side, z up; wheel: z = 0 at the taping line, z < 0 on the flange)\n";
   std::vector<double> ts = profile.curve().samples(step);
   for (double t : ts) out += fmt::format("{:.6f} {:.6f}\n", t * 1e3, profile.curve().eval(t).f * 1e3);
-  io::write_file_atomic(path, out);
+  core::write_file_atomic(path, out);
 }
 
 }  // namespace wheelset::profile

@@ -2,7 +2,7 @@
 // Time integration of an ODE system with SUNDIALS ARKODE (6.4): explicit Runge-Kutta (ERKStep; default the
 // Fehlberg 4(5) table, ARKODE_FEHLBERG_6_4_5) or diagonally implicit Runge-Kutta (ARKStep with a dense Newton
 // solver, for stiff flexible-rail cases), with root finding for events. Failures are results, not exceptions
-// (design.md example 4): advance() returns a status and the state reached.
+// (advance() returns a status and the state reached).
 
 #include <memory>
 #include <string>

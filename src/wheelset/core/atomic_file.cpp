@@ -1,4 +1,4 @@
-#include "wheelset/io/atomic_file.hpp"
+#include "wheelset/core/atomic_file.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 
 #include "wheelset/core/error.hpp"
 
-namespace wheelset::io {
+namespace wheelset::core {
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
   namespace fs = std::filesystem;
@@ -32,4 +32,4 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
   }
 }
 
-}  // namespace wheelset::io
+}  // namespace wheelset::core

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <string_view>
 
-namespace wheelset::io {
+namespace wheelset::core {
 
 /// Writes content to path atomically, creating parent directories. Throws IoError on failure.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
-}  // namespace wheelset::io
+}  // namespace wheelset::core
