@@ -54,7 +54,7 @@ TEST(TwoPointContact, PressedAgainstTheFlangeTheWheelsetRestsOnTreadAndFlange) {
   EXPECT_NEAR(last.e.lateral_total, -40000.0, 0.005 * 40000.0);
   EXPECT_NEAR(last.e.V[0] + last.e.V[1], m.axle_load(), 0.005 * m.axle_load());
   bool entered = false;
-  for (const auto& ev : r.events) entered |= ev.kind == "two_point_contact_begin" && ev.wheel == "left";
+  for (const auto& ev : r.events) entered |= ev.kind == EventKind::two_point_contact_begin && ev.wheel == core::Side::left;
   EXPECT_TRUE(entered);
 }
 
@@ -103,8 +103,8 @@ TEST(TwoPointContact, OnFlexibleRailsAHuntingWheelsetStrikesBothFlangesAndKeepsI
   ASSERT_EQ(r.termination, solve::Termination::end_time) << r.message;
   int strikes = 0;
   for (const auto& ev : r.events) {
-    strikes += ev.kind == "two_point_contact_begin";
-    EXPECT_NE(ev.kind, "tread_lift") << ev.t;
+    strikes += ev.kind == EventKind::two_point_contact_begin;
+    EXPECT_NE(ev.kind, EventKind::tread_lift) << ev.t;
   }
   EXPECT_EQ(strikes, 4);
   // Measured: 41 kN (the axle load is 89 kN) and 0.20, the same as on rigid rails.

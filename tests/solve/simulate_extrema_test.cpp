@@ -66,10 +66,10 @@ TEST(WheelLift, ANormalForceNegativeAfterAContactJumpIsAWheelLiftAtTheJump) {
                                  {"simulation.speed=35", "contact.two_point=false", "contact.jump_impact=false"}, &samples);
   ASSERT_EQ(r.termination, Termination::wheel_lift) << r.message;
   ASSERT_FALSE(r.events.empty());
-  EXPECT_EQ(r.events.back().kind, "wheel_lift");
+  EXPECT_EQ(r.events.back().kind, dynamics::EventKind::wheel_lift);
   // The lift is at the strike itself: the flange contact began at the same time.
   const auto strike = std::find_if(r.events.begin(), r.events.end(),
-                                   [](const EventRecord& e) { return e.kind == "flange_contact_begin"; });
+                                   [](const EventRecord& e) { return e.kind == dynamics::EventKind::flange_contact_begin; });
   ASSERT_NE(strike, r.events.end());
   EXPECT_EQ(strike->t, r.t_end);
   // No sample before the last (the state after the crossing, with the force the contact would need) has a

@@ -281,7 +281,7 @@ LimitCycleResult limit_cycle(const dynamics::WheelsetModel& model, const solve::
   r.time = sim.t_end;
   r.max_abs_y = sim.max_abs_y;
   r.max_LV = std::max(sim.max_LV[0], sim.max_LV[1]);
-  for (const solve::EventRecord& ev : sim.events) r.flange_strikes += ev.kind == "flange_contact_begin";
+  for (const solve::EventRecord& ev : sim.events) r.flange_strikes += ev.kind == dynamics::EventKind::flange_contact_begin;
   r.message = sim.message;
   r.cycles = det.cycles();
   r.verdict = det.verdict();

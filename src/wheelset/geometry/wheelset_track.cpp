@@ -9,8 +9,6 @@
 
 namespace wheelset::geometry {
 
-const char* to_string(Side s) { return s == Side::left ? "left" : "right"; }
-
 double gauge_point_t(const profile::Curve& c, double depth, const std::string& rail_name) {
   const double t_top = c.argmax(c.t_min(), c.t_max());
   const double z_top = c.eval(t_top).f;

@@ -17,14 +17,15 @@
 #include <string>
 #include <vector>
 
+#include "wheelset/core/side.hpp"
 #include "wheelset/profile/profile.hpp"
 
 namespace wheelset::geometry {
 
-enum class Side : int { left = 0, right = 1 };
-constexpr double side_sign(Side s) { return s == Side::left ? 1.0 : -1.0; }
-constexpr int index(Side s) { return static_cast<int>(s); }
-const char* to_string(Side s);
+using core::index;
+using core::Side;
+using core::side_sign;
+using core::to_string;
 
 /// How the rails are placed laterally.
 struct RailPlacement {

@@ -46,7 +46,7 @@ void append_timeseries_row(std::string& csv, const WheelsetModel& model, const s
 
 nlohmann::json summary_json(const WheelsetModel& model, const solve::SimulationResult& r, double wall_seconds) {
   nlohmann::json events = nlohmann::json::array();
-  for (const auto& ev : r.events) events.push_back({{"time", ev.t}, {"kind", ev.kind}, {"wheel", ev.wheel}});
+  for (const auto& ev : r.events) events.push_back({{"time", ev.t}, {"kind", std::string(dynamics::to_string(ev.kind))}, {"wheel", core::to_string(ev.wheel)}});
   auto finite_or_null = [](double v) { return std::isfinite(v) && std::abs(v) < 1e299 ? nlohmann::json(v) : nlohmann::json(); };
   return {
       {"termination", std::string(solve::termination_name(r.termination))},

@@ -36,73 +36,38 @@ std::vector<double> initial_vector(const WheelsetModel& model, const InitialStat
 
 namespace {
 
-using dynamics::ContactMode;
+using dynamics::ContactAutomaton;
+using dynamics::wheel_normal_force;
 
-/// The normal force of wheel w (0 left, 1 right): its tread and, in two-point contact, its flange [N].
-double wheel_normal_force(const Evaluation& e, int w) {
-  double N = 0;
-  for (int c = 0; c < e.contacts; ++c)
-    if (e.contact[c].wheel == w) N += e.contact[c].N;
-  return N;
-}
-
-// Event functions. 0, 1: normal force of contact 0 / 1 (left / right wheel; falling through 0: wheel lift, or in
-// two-point contact on that wheel the flange leaving); 2, 3 (single contact): the left / right wheel's contact
-// position (WheelsetModel::contact_position) crosses its jump (tread <-> flange); 4, 5: it crosses the climb limit; 6 (two-point contact): the tread normal
-// force of the two-point wheel (falling: the tread lifts, flange-only contact); 7...: (single contact) a wheel's
-// contact crosses one of its other jumps (GeometryLimits::other_jumps, left then right).
-constexpr int kEvents = 7;
-
+// The wheelset's contact automaton as an ODE system with witnesses: the right-hand side in the current contact
+// mode, the witnesses as event functions, and a look at every accepted step for the extrema and the monitor.
 class WheelsetOde final : public OdeSystem {
  public:
-  WheelsetOde(const WheelsetModel& m, const SimulationOptions& o) : model_(m), opt_(o), dx_(9) {
-    const double W = m.axle_load();
-    memory_.N[0] = memory_.N[1] = 0.5 * W;
-    memory_.N[2] = 0;
-    lim_ = m.geometry().limits();
-  }
-  int size() const override { return model_.state_size(); }
+  WheelsetOde(ContactAutomaton& a, int n) : a_(a), n_(n), dx_(9), mid_x_(9), mid_dx_(9) {}
+  int size() const override { return n_; }
   bool rhs(double t, const double* x, double* dxdt) override {
     const bool ok = cached_eval(t, x);
-    std::copy(dx_.begin(), dx_.begin() + size(), dxdt);
+    std::copy(dx_.begin(), dx_.begin() + n_, dxdt);
     return ok;
   }
-  int num_events() const override {
-    return kEvents + static_cast<int>(lim_.other_jumps[0].size() + lim_.other_jumps[1].size());
-  }
+  int num_events() const override { return a_.num_witnesses(); }
   void events(double t, const double* x, double* g) override {
     const bool ok = cached_eval(t, x);
-    const double W = model_.axle_load();
-    const bool single = mode == ContactMode::single;
-    for (int c = 0; c < 2; ++c) g[c] = (ok ? scratch_.contact[c].N : memory_.N[c]) / W;
-    if (!opt_.stop_on_wheel_lift && single) g[0] = g[1] = 1.0;
-    // Where each wheel's contact is on the contact geometry (flexible rails: see WheelsetModel::contact_position).
-    const double pL = ok ? scratch_.g.sample_y[0] : model_.contact_position(0, x);
-    const double pR = ok ? scratch_.g.sample_y[1] : model_.contact_position(1, x);
-    g[2] = single ? pL - lim_.flange_onset_left : 1.0;
-    g[3] = single ? lim_.flange_onset_right - pR : 1.0;
-    g[4] = opt_.stop_on_climb ? pL - lim_.climb_left : -1.0;
-    g[5] = opt_.stop_on_climb ? lim_.climb_right - pR : -1.0;
-    g[6] = single ? 1.0 : (ok ? scratch_.contact[2].N : memory_.N[2]) / W;
-    int i = kEvents;
-    for (int w = 0; w < 2; ++w)
-      for (double yj : lim_.other_jumps[w]) g[i++] = single ? (w == 0 ? pL : pR) - yj : 1.0;
+    a_.witnesses(x, ok, scratch_, g);
   }
   /// After every accepted step: its midpoint, on the cubic Hermite interpolant of the states and derivatives at
-  /// the step's ends (one evaluation, with a copy of the normal-force memory so that the integration does not see
-  /// it), then its end, whose evaluation is the one the event functions just used.
+  /// the step's ends (evaluated aside, so that the integration does not see it), then its end, whose evaluation is
+  /// the one the event functions just used.
   bool accepted(double t, const double* x) override {
     if (!cached_eval(t, x)) return true;  // (not reached: the step's end was evaluated for the events)
-    const int n = size();
     bool go_on = true;
     if (t > prev_t_) {
       const double h = t - prev_t_, tm = prev_t_ + 0.5 * h;
-      for (int i = 0; i < n; ++i) mid_x_[i] = 0.5 * (prev_x_[i] + x[i]) + 0.125 * h * (prev_dx_[i] - dx_[i]);
-      dynamics::NormalForceMemory memory = memory_;
-      ++evaluations;
+      for (int i = 0; i < n_; ++i) mid_x_[i] = 0.5 * (prev_x_[i] + x[i]) + 0.125 * h * (prev_dx_[i] - dx_[i]);
+      ++aside_evaluations;
       // A midpoint whose contact lies on another branch of the geometry than the step's end (beyond a jump that
       // the step's ends do not cross) is an artefact of the interpolant: left out.
-      if (model_.evaluate(tm, mid_x_.data(), mid_dx_.data(), mid_, memory, mode) &&
+      if (a_.evaluate_aside(tm, mid_x_.data(), mid_dx_.data(), mid_) &&
           mid_.contact[0].geometry.flange == scratch_.contact[0].geometry.flange &&
           mid_.contact[1].geometry.flange == scratch_.contact[1].geometry.flange)
         go_on = observe(tm, mid_x_.data(), mid_);
@@ -113,55 +78,38 @@ class WheelsetOde final : public OdeSystem {
   /// The start of the next step (after an accepted step, and after an event's change of state).
   void start_step(double t, const double* x, const double* dx) {
     prev_t_ = t;
-    prev_x_.assign(x, x + size());
-    prev_dx_.assign(dx, dx + size());
+    prev_x_.assign(x, x + n_);
+    prev_dx_.assign(dx, dx + n_);
   }
-  /// Sees every accepted step's end (set by simulate); returns false to stop.
+  /// Sees every accepted step (set by simulate); returns false to stop.
   std::function<bool(double, const double*, const Evaluation&)> observe;
-  bool eval(double t, const double* x, double* dxdt, Evaluation& e) {
-    ++evaluations;
-    const bool ok = model_.evaluate(t, x, dxdt, e, memory_, mode);
-    iterations += e.iterations;
-    return ok;
-  }
+  long aside_evaluations = 0;
+
+ private:
   /// ARKODE evaluates the events and the right-hand side at the same (t, x) after each step (the root check and
   /// the next step's first stage or the dense output): one evaluation serves both.
   bool cached_eval(double t, const double* x) {
-    const int n = size();
-    if (cache_valid_ && mode == cache_mode_ && t == cache_t_ && std::equal(x, x + n, cache_x_.begin()))
+    if (cache_valid_ && a_.mode() == cache_mode_ && t == cache_t_ && std::equal(x, x + n_, cache_x_.begin()))
       return cache_ok_;
-    cache_ok_ = eval(t, x, dx_.data(), scratch_);
+    cache_ok_ = a_.evaluate(t, x, dx_.data(), scratch_);
     cache_valid_ = true;
-    cache_mode_ = mode;
+    cache_mode_ = a_.mode();
     cache_t_ = t;
-    cache_x_.assign(x, x + n);
+    cache_x_.assign(x, x + n_);
     return cache_ok_;
   }
-  /// Starting guess for the normal forces after a change of mode.
-  void guess(double Nl, double Nr, double Nextra) {
-    memory_.N[0] = Nl;
-    memory_.N[1] = Nr;
-    memory_.N[2] = Nextra;
-    memory_.contacts = 0;
-  }
-  ContactMode mode = ContactMode::single;
-  long evaluations = 0, iterations = 0;
-
- private:
-  const WheelsetModel& model_;
-  const SimulationOptions& opt_;
-  dynamics::GeometryLimits lim_;
-  dynamics::NormalForceMemory memory_;
-  Evaluation scratch_;
-  std::vector<double> dx_;
+  ContactAutomaton& a_;
+  int n_;
+  Evaluation scratch_, mid_;
+  std::vector<double> dx_, mid_x_, mid_dx_, prev_x_, prev_dx_, cache_x_;
+  double prev_t_ = 0, cache_t_ = 0;
   bool cache_valid_ = false, cache_ok_ = false;
-  ContactMode cache_mode_ = ContactMode::single;
-  double cache_t_ = 0;
-  std::vector<double> cache_x_;
-  double prev_t_ = 0;
-  std::vector<double> prev_x_, prev_dx_, mid_x_ = std::vector<double>(9), mid_dx_ = std::vector<double>(9);
-  Evaluation mid_;
+  dynamics::ContactMode cache_mode_ = dynamics::ContactMode::single;
 };
+
+Termination termination_of(ContactAutomaton::Reset::Stop s) {
+  return s == ContactAutomaton::Reset::Stop::wheel_climb ? Termination::wheel_climb : Termination::wheel_lift;
+}
 
 }  // namespace
 
@@ -174,7 +122,8 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     throw InputError(fmt::format("initial lateral displacement {} m is beyond the climb limits [{}, {}] m of the "
                                  "contact geometry", initial.y, lim.climb_right, lim.climb_left));
 
-  WheelsetOde ode(model, opt);
+  ContactAutomaton automaton(model, {opt.stop_on_wheel_lift, opt.stop_on_climb});
+  WheelsetOde ode(automaton, model.state_size());
   std::vector<double> x = initial_vector(model, initial);
   SimulationResult res;
   Sample sample;
@@ -201,7 +150,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
   auto emit = [&](double t, bool in_extrema = true) {
     sample.t = t;
     sample.x = x;
-    if (!ode.eval(t, x.data(), dx.data(), sample.e)) return false;
+    if (!automaton.evaluate(t, x.data(), dx.data(), sample.e)) return false;
     if (in_extrema) record(x.data(), sample.e);
     on_sample(sample);
     return true;
@@ -210,94 +159,20 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     res.termination = why;
     res.t_end = t;
     res.message = std::move(message);
-    res.evaluations = ode.evaluations;
-    res.normal_iterations = ode.iterations;
+    res.events = automaton.events();
+    res.impact_energy = automaton.impact_energy();
+    res.tread_jumps = automaton.tread_jumps();
+    res.hop_strikes = automaton.hop_strikes();
+    res.evaluations = automaton.evaluations() + ode.aside_evaluations;
+    res.normal_iterations = automaton.iterations();
     return res;
   };
-  // Places wheel k's contact exactly at (or just beside) its jump at yf: side +1 the flange side (larger s y),
-  // -1 the tread side, 0 on it.
-  auto place_at = [&](int k, double yf, double side) {
-    const double s = k == 0 ? 1.0 : -1.0;
-    const double target = yf + side * s * 1e-9;
-    for (int it = 0; it < 20; ++it) {
-      const double miss = target - model.contact_position(k, x.data());
-      x[dynamics::kY] += miss;
-      if (std::abs(miss) < 1e-13) break;
-    }
-  };
-  auto flange_onset = [&](int k) { return k == 0 ? lim.flange_onset_left : lim.flange_onset_right; };
-  // The state at an event before its change, recorded and shown to the monitor. The root is located just past the
-  // crossing, so at a contact jump (a wheel's contact within 1 um of one of its jumps, single contact) that state
-  // already has the other side's contact without the impact: then only the state after the impact is seen.
+  // The state at an event before its change, recorded and shown to the monitor; at a contact jump only the state
+  // after the impact is (ContactAutomaton::at_jump).
   Evaluation at_event;
   auto observe_before_event = [&](double t) {
-    if (!ode.eval(t, x.data(), dx.data(), at_event)) return true;
-    if (ode.mode == ContactMode::single)
-      for (int w : {0, 1}) {
-        const double p = at_event.g.sample_y[w];
-        if (std::abs(p - flange_onset(w)) < 1e-6) return true;
-        for (double yj : lim.other_jumps[w])
-          if (std::abs(p - yj) < 1e-6) return true;
-      }
+    if (!automaton.evaluate(t, x.data(), dx.data(), at_event) || automaton.at_jump(at_event)) return true;
     return ode.observe(t, x.data(), at_event);
-  };
-  auto place = [&](int k, double side) { place_at(k, flange_onset(k), side); };
-  // Wheel k moving outwards relative to its rail (towards its flange).
-  auto outward = [&](int k) {
-    const double s = k == 0 ? 1.0 : -1.0;
-    const double yrd = model.config().rails.flexible ? x[k == 0 ? dynamics::kRailLd : dynamics::kRailRd] : 0.0;
-    return s * (x[dynamics::kYd] - yrd) > 0;
-  };
-  // Crossing a jump without impulse: the contact moves to the side it is heading for, the velocities stay; the
-  // kinetic energy changes with the constraint velocities (counted in impact_energy, negative when gained).
-  auto cross_without_impulse = [&](int k, double yj, double t) {
-    Evaluation before, after;
-    place_at(k, yj, outward(k) ? -1.0 : +1.0);
-    const bool ok_before = ode.eval(t, x.data(), dx.data(), before);
-    place_at(k, yj, outward(k) ? +1.0 : -1.0);
-    const bool ok_after = ode.eval(t, x.data(), dx.data(), after);
-    if (ok_before && ok_after) res.impact_energy += before.energy - after.energy;
-  };
-  // The contact of wheel k jumps (tread <-> flange): plastic impact, then two-point contact if it holds.
-  Evaluation probe;
-  auto jump = [&](int k, double t) {
-    const char* wheel = k == 0 ? "left" : "right";
-    if (!model.config().contact.jump_impact) {  // (the caller records flange_contact_begin)
-      if (!outward(k)) res.events.push_back({t, "flange_contact_end", wheel});
-      cross_without_impulse(k, flange_onset(k), t);
-      return;
-    }
-    place(k, 0.0);
-    const dynamics::WheelsetModel::JumpImpact imp = model.jump_impact(k, x.data());
-    res.impact_energy += imp.energy_lost;
-    if (imp.tread_impulse_negative && imp.result == dynamics::WheelsetModel::JumpImpact::Result::two_point)
-      ++res.hop_strikes;
-    using R = dynamics::WheelsetModel::JumpImpact::Result;
-    if (imp.result == R::tread) {
-      ode.mode = ContactMode::single;
-      place(k, -1.0);
-      res.events.push_back({t, "flange_contact_end", wheel});
-      return;
-    }
-    if (imp.result == R::flange) {
-      ode.mode = ContactMode::single;
-      place(k, +1.0);
-      res.events.push_back({t, "tread_lift", wheel});
-      return;
-    }
-    ode.mode = k == 0 ? ContactMode::two_point_left : ContactMode::two_point_right;
-    ode.guess(0.5 * model.axle_load(), 0.5 * model.axle_load(), 0.25 * model.axle_load());
-    res.events.push_back({t, "two_point_contact_begin", wheel});
-    if (!ode.eval(t, x.data(), dx.data(), probe)) return;
-    if (probe.contact[k].N <= 0) {  // the flange does not hold the wheelset: back on the tread
-      ode.mode = ContactMode::single;
-      place(k, -1.0);
-      res.events.push_back({t, "flange_contact_end", wheel});
-    } else if (probe.contact[2].N <= 0) {  // the tread lifts: flange-only contact, the wheel starts to climb
-      ode.mode = ContactMode::single;
-      place(k, +1.0);
-      res.events.push_back({t, "tread_lift", wheel});
-    }
   };
 
   if (!emit(0.0))
@@ -322,93 +197,19 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     }
     if (r.status == AdvanceStatus::event) {
       const bool go_on = observe_before_event(t);
-      auto fired = [&](int i) { return r.events[static_cast<std::size_t>(i)]; };
-      for (int i : {4, 5}) {
-        if (fired(i) <= 0) continue;
-        const char* wheel = i == 4 ? "left" : "right";
-        res.events.push_back({t, "wheel_climb", wheel});
+      const ContactAutomaton::Reset reset = automaton.on_event(t, x, r.events);
+      if (reset.stop != ContactAutomaton::Reset::Stop::none) {
         emit(t);
-        return finish(Termination::wheel_climb, t,
-                      fmt::format("the {} wheel's contact reached its flange crown (end of the contact table) at "
-                                  "t = {:.6f} s", wheel, t));
+        return finish(termination_of(reset.stop), t, reset.message);
       }
-      if (ode.mode == ContactMode::single) {
-        bool jumped = false;
-        // A normal force jumps with the contact at y_f, so its root may be found a hair before u reaches y_f: a
-        // root of N next to a jump is the jump.
-        for (int w : {0, 1}) {
-          const double yf = w == 0 ? lim.flange_onset_left : lim.flange_onset_right;
-          const bool near_jump =
-              (fired(0) != 0 || fired(1) != 0) && std::abs(model.contact_position(w, x.data()) - yf) < 1e-6;
-          if (fired(2 + w) == 0 && !near_jump) continue;
-          jumped = true;
-          if (fired(2 + w) > 0) res.events.push_back({t, "flange_contact_begin", w == 0 ? "left" : "right"});
-          jump(w, t);
-        }
-        // Other jumps (within the tread): plastic impact onto the contact on the other side, no two-point contact.
-        int i_event = kEvents;
-        for (int w : {0, 1})
-          for (double yj : lim.other_jumps[w]) {
-            if (ode.mode != ContactMode::single) break;
-            const bool near_jump = fired(w) != 0 && std::abs(model.contact_position(w, x.data()) - yj) < 1e-6;
-            if (fired(i_event++) == 0 && !near_jump) continue;
-            jumped = true;
-            ++res.tread_jumps;
-            if (!model.config().contact.jump_impact) {
-              cross_without_impulse(w, yj, t);
-              continue;
-            }
-            place_at(w, yj, 0.0);
-            const dynamics::WheelsetModel::JumpImpact imp = model.jump_impact(w, x.data(), yj, false);
-            res.impact_energy += imp.energy_lost;
-            place_at(w, yj, imp.result == dynamics::WheelsetModel::JumpImpact::Result::flange ? +1.0 : -1.0);
-          }
-        if (!jumped) {
-          for (int i : {0, 1}) {
-            if (fired(i) >= 0 || !opt.stop_on_wheel_lift) continue;
-            const char* wheel = i == 0 ? "left" : "right";
-            res.events.push_back({t, "wheel_lift", wheel});
-            emit(t);
-            return finish(Termination::wheel_lift, t,
-                          fmt::format("the {} wheel's normal force reached zero at t = {:.6f} s", wheel, t));
-          }
-        }
-      } else {
-        const int kw = ode.mode == ContactMode::two_point_left ? 0 : 1;
-        const char* wheel = kw == 0 ? "left" : "right";
-        if (fired(1 - kw) < 0 && opt.stop_on_wheel_lift) {
-          res.events.push_back({t, "wheel_lift", kw == 0 ? "right" : "left"});
-          emit(t);
-          return finish(Termination::wheel_lift, t,
-                        fmt::format("the {} wheel's normal force reached zero at t = {:.6f} s", kw == 0 ? "right" : "left", t));
-        }
-        if (fired(kw) < 0) {  // flange force zero: back to tread contact
-          res.events.push_back({t, "flange_contact_end", wheel});
-          ode.mode = ContactMode::single;
-          place(kw, -1.0);
-        } else if (fired(6) < 0) {  // tread force zero: flange-only contact
-          res.events.push_back({t, "tread_lift", wheel});
-          ode.mode = ContactMode::single;
-          place(kw, +1.0);
-        }
-      }
-      // The state after the event. A normal force that the change of contact leaves negative is a lift now: its
-      // root will not be seen (the event function starts below zero).
-      if (!ode.eval(t, x.data(), dx.data(), at_event)) return finish(Termination::model_failure, t,
-          fmt::format("the normal-force iteration failed after the contact change at t = {:.6f} s", t));
-      if (opt.stop_on_wheel_lift) {
-        const int first = ode.mode == ContactMode::two_point_right ? 0 : (ode.mode == ContactMode::two_point_left ? 1 : 0);
-        const int last = ode.mode == ContactMode::single ? 1 : first;
-        for (int w = first; w <= last; ++w) {
-          const double Nw = wheel_normal_force(at_event, w);
-          if (Nw >= 0) continue;
-          const char* wheel = w == 0 ? "left" : "right";
-          res.events.push_back({t, "wheel_lift", wheel});
-          emit(t, false);  // (the force the contact would need: in the time series, not in the extrema)
-          return finish(Termination::wheel_lift, t,
-                        fmt::format("the {} wheel's normal force would be {:.1f} kN after the contact change at "
-                                    "t = {:.6f} s: the wheel lifts", wheel, Nw / 1e3, t));
-        }
+      // The state after the event, in its new contact mode.
+      if (!automaton.evaluate(t, x.data(), dx.data(), at_event))
+        return finish(Termination::model_failure, t,
+                      fmt::format("the normal-force iteration failed after the contact change at t = {:.6f} s", t));
+      const ContactAutomaton::Reset after = automaton.after_reset(t, at_event);
+      if (after.stop != ContactAutomaton::Reset::Stop::none) {
+        emit(t, false);  // (the force the contact would need: in the time series, not in the extrema)
+        return finish(termination_of(after.stop), t, after.message);
       }
       if (!ode.observe(t, x.data(), at_event) || !go_on) {
         emit(t);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "wheelset/dynamics/contact_automaton.hpp"
 #include "wheelset/dynamics/model.hpp"
 #include "wheelset/solve/integrator.hpp"
 
@@ -32,11 +33,8 @@ struct SimulationOptions {
 enum class Termination { end_time, wheel_lift, wheel_climb, integrator_failure, model_failure, monitor };
 std::string_view termination_name(Termination t);
 
-struct EventRecord {
-  double t = 0;        ///< [s]
-  std::string kind;    ///< flange_contact_begin | flange_contact_end | wheel_lift | wheel_climb
-  std::string wheel;   ///< left | right
-};
+/// A change of contact during the run (time, kind, wheel): dynamics/contact_automaton.hpp.
+using EventRecord = dynamics::ContactEvent;
 
 /// One output sample: time, state and the model's evaluation there.
 struct Sample {

@@ -1,0 +1,102 @@
+#pragma once
+// The hybrid contact logic of a wheelset run (docs/model.md §5.6, §5.7), in one place: the contact mode, the
+// witness functions whose zero crossings are its guards, and the reset maps (on_event) that place the contact at
+// its jump, apply the impact and change the mode when one crosses. The time integration (solve/simulate) sees a
+// system with witnesses and resets and knows nothing of contacts.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wheelset/core/side.hpp"
+#include "wheelset/dynamics/model.hpp"
+
+namespace wheelset::dynamics {
+
+/// The witness functions, in this order; the other jumps within the treads follow the last one.
+enum class Witness : int {
+  normal_left = 0,  ///< N of contact 0 / W (falling: wheel lift; two-point contact on that wheel: its flange leaving)
+  normal_right,     ///< N of contact 1 / W
+  jump_left,        ///< single contact: the left wheel's contact position minus its flange onset (rising: strike)
+  jump_right,       ///< the right wheel's, mirrored
+  climb_left,       ///< the contact position minus the climb limit (rising: the flange crown is reached)
+  climb_right,
+  tread_two_point,  ///< two-point contact: the two-point wheel's tread normal force / W (falling: tread lift)
+  other_jumps,      ///< the first of the jumps within the treads (GeometryLimits::other_jumps, left then right)
+};
+
+enum class EventKind { flange_contact_begin, two_point_contact_begin, flange_contact_end, tread_lift, wheel_lift, wheel_climb };
+std::string_view to_string(EventKind k);
+
+struct ContactEvent {
+  double t = 0;  ///< [s]
+  EventKind kind = EventKind::flange_contact_begin;
+  core::Side wheel = core::Side::left;
+};
+
+/// The normal force of wheel w (0 left, 1 right): its tread and, in two-point contact, its flange [N].
+double wheel_normal_force(const Evaluation& e, int w);
+
+class ContactAutomaton {
+ public:
+  struct Options {
+    bool stop_on_wheel_lift = true;  ///< a wheel lift ends the run (otherwise its witness is inactive)
+    bool stop_on_climb = true;       ///< reaching the flange crown ends the run
+  };
+  /// What a reset leads to: go on, or the run ends (a wheel lifts or climbs) with a message.
+  struct Reset {
+    enum class Stop { none, wheel_lift, wheel_climb } stop = Stop::none;
+    std::string message;
+  };
+
+  ContactAutomaton(const WheelsetModel& model, Options options);
+
+  ContactMode mode() const { return mode_; }
+  /// Evaluates the model in the current mode, carrying the normal-force memory from one evaluation to the next.
+  bool evaluate(double t, const double* x, double* dxdt, Evaluation& e);
+  /// The same without touching the memory (points that the integration does not see).
+  bool evaluate_aside(double t, const double* x, double* dxdt, Evaluation& e) const;
+
+  int num_witnesses() const;
+  /// The witnesses at x, from the evaluation e there (ok: e is valid; otherwise the memory's normal forces).
+  void witnesses(const double* x, bool ok, const Evaluation& e, double* g) const;
+  /// Whether the evaluation lies at a contact jump (single contact, a contact within 1 um of one of its jumps):
+  /// the state located at a jump's root is already past it, with the other side's contact and no impact.
+  bool at_jump(const Evaluation& e) const;
+  /// The reset maps for the witnesses that fired at t (fired[i]: +1 rising, -1 falling, 0 not): x changes
+  /// (placement at the jump, impact velocities), the mode may change, the events are recorded.
+  Reset on_event(double t, std::vector<double>& x, const std::vector<int>& fired);
+  /// The state after a reset, evaluated in its new mode: a normal force that the change of contact left negative
+  /// is a wheel lift at once (its witness starts below zero, so its root would never be seen).
+  Reset after_reset(double t, const Evaluation& e);
+
+  const std::vector<ContactEvent>& events() const { return events_; }
+  double impact_energy() const { return impact_energy_; }  ///< kinetic energy lost at contact jumps [J]
+  long tread_jumps() const { return tread_jumps_; }
+  long hop_strikes() const { return hop_strikes_; }
+  long evaluations() const { return evaluations_; }
+  long iterations() const { return iterations_; }
+
+ private:
+  double flange_onset(int k) const { return k == 0 ? lim_.flange_onset_left : lim_.flange_onset_right; }
+  void place_at(std::vector<double>& x, int k, double y_jump, double side) const;
+  bool outward(const std::vector<double>& x, int k) const;
+  void cross_without_impulse(double t, std::vector<double>& x, int k, double y_jump);
+  void strike(double t, std::vector<double>& x, int k);
+  Reset on_event_single(double t, std::vector<double>& x, const std::vector<int>& fired);
+  Reset on_event_two_point(double t, std::vector<double>& x, const std::vector<int>& fired);
+  void record(double t, EventKind kind, int wheel) { events_.push_back({t, kind, core::side_of(wheel)}); }
+
+  const WheelsetModel& model_;
+  Options opt_;
+  GeometryLimits lim_;
+  ContactMode mode_ = ContactMode::single;
+  NormalForceMemory memory_;
+  std::vector<double> dx_;
+  Evaluation probe_;
+  std::vector<ContactEvent> events_;
+  double impact_energy_ = 0;
+  long tread_jumps_ = 0, hop_strikes_ = 0, evaluations_ = 0, iterations_ = 0;
+};
+
+}  // namespace wheelset::dynamics
