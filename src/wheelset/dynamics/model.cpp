@@ -78,14 +78,14 @@ struct Frame {  // non-spinning wheelset axes, in the track frame
   double cps, sps, cph, sph;  // cos and sin of psi and phi
 };
 
-// Yaw psi about z_T, then roll phi about e1 (spec §1.2).
+// Yaw psi about z_T, then roll phi about e1 (docs/model.md §12.2).
 Frame frame_of(double psi, double phi) {
   const double cps = std::cos(psi), sps = std::sin(psi), cph = std::cos(phi), sph = std::sin(phi);
   const Vector3d e2(-sps, cps, 0), e3(0, 0, 1);
   return {Vector3d(cps, sps, 0), cph * e2 + sph * e3, -sph * e2 + cph * e3, cps, sps, cph, sph};
 }
 
-// Contact point, normal and tangents of one wheel (spec §1.3), with the exact contact-point lead angle theta
+// Contact point, normal and tangents of one wheel (docs/model.md §12.3), with the exact contact-point lead angle theta
 // (the wheel normal is perpendicular to the rail direction x_T).
 struct ContactFrame {
   Vector3d p, n, t1, t2;
@@ -346,33 +346,88 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   return ok;
 }
 
+using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
+using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
+
+// What one evaluation computes, stage by stage (kinematics -> loads -> assembly -> normal forces -> outputs).
+struct WheelsetModel::Work {
+  // The call's inputs.
+  double t = 0;
+  ContactMode mode = ContactMode::single;
+  bool flex = false, locked = false;
+  int k2 = 0;  // the two-point wheel
+  // Track at the current station: curvature, cant (cos, sin), their rates, the track frame's rotation.
+  double kap = 0, cse = 1, sse = 0, cant_rate = 0, omega_Tz_rate = 0;
+  Vector3d omega_T = Vector3d::Zero();
+  // State, relative coordinates q = (u_L, u_R, psi) and their rates, and the constraint's.
+  double y = 0, yd = 0, psi = 0, psid = 0, beta = 0;
+  double yr[2] = {0, 0}, yrd[2] = {0, 0}, qd[3] = {0, 0, 0};
+  double z = 0, zd = 0, phid = 0, Qz = 0, Qphi = 0;
+  Frame f;
+  double omega2 = 0;  // absolute axle spin
+  int nc = 2;         // contacts
+  ContactFrame cf[3];
+  // Applied loads (track frame, about the cg) other than the contacts.
+  Vector3d F_ext = Vector3d::Zero(), M_ext = Vector3d::Zero();
+  double P_potential = 0, suspension_energy = 0, g_lat = 0, g_vert = 0;
+  double psid_e = 0, phid_e = 0;  // frame rates with the track's rotation
+  // The linear system A [accelerations, N, rail accelerations] = b0 + sum_c C_c (Fx, Fy, Mz)_c.
+  bool has_ydd = true;
+  int iy = 0, ipsi = 1, iN = 2, ir = 4, n = 4;
+  Mat A;
+  Vec b0, sol;
+  Eigen::Matrix<double, 4, 3> C[3];
+  contact::KalkerCoefficients kalker[3];
+  double N[3] = {0, 0, 0};
+};
+
 bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation& e, NormalForceMemory& memory,
                              ContactMode mode) const {
-  const Inertia& in = config_.inertia;
-  const double m = in.mass, Ix = in.roll_inertia, Iz = in.yaw_inertia, Iy = in.spin_inertia;
+  Work w;
+  w.t = t;
+  w.mode = mode;
+  if (!kinematics(x, e, w)) return false;
+  applied_loads(w);
+  assemble(e, w);
+  if (!solve_normal_forces(e, memory, w)) return false;
+  outputs(dxdt, e, w);
+  return true;
+}
+
+// Track, relative coordinates, the contact constraint and its rates, the frame, and each contact's point, axes
+// and creepages (independent of the normal forces). False when the constraint fails (flexible rails).
+bool WheelsetModel::kinematics(const double* x, Evaluation& e, Work& w) const {
   const double V = config_.speed;
-  const bool flex = config_.rails.flexible;
+  w.flex = config_.rails.flexible;
   // Two-point contact on wheel k: the relative displacement u is locked at the contact jump y_f of that wheel.
-  const bool locked = mode != ContactMode::single;
-  const int k2 = mode == ContactMode::two_point_right ? 1 : 0;
+  w.locked = w.mode != ContactMode::single;
+  w.k2 = w.mode == ContactMode::two_point_right ? 1 : 0;
+  const bool flex = w.flex, locked = w.locked;
+  const int k2 = w.k2;
 
   // Track at the current station (constant speed: s = V t).
-  const track::TrackPoint tp = track_.at(V * t);
-  const double kap = tp.curvature, cse = std::cos(tp.cant), sse = std::sin(tp.cant);
-  const double cant_rate = V * tp.dcant_ds;                    // d(phi_se)/dt
-  const double kV_rate = V * V * tp.dcurvature_ds;             // d(kappa V)/dt at constant V
-  const Vector3d omega_T(cant_rate, kap * V * sse, -kap * V * cse);
-  const double omega_Tz_rate = -kV_rate * cse + kap * V * sse * cant_rate;  // d(omega_T,z)/dt
+  const track::TrackPoint tp = track_.at(V * w.t);
+  w.kap = tp.curvature;
+  w.cse = std::cos(tp.cant);
+  w.sse = std::sin(tp.cant);
+  w.cant_rate = V * tp.dcant_ds;                    // d(phi_se)/dt
+  const double kV_rate = V * V * tp.dcurvature_ds;  // d(kappa V)/dt at constant V
+  w.omega_T = Vector3d(w.cant_rate, w.kap * V * w.sse, -w.kap * V * w.cse);
+  w.omega_Tz_rate = -kV_rate * w.cse + w.kap * V * w.sse * w.cant_rate;  // d(omega_T,z)/dt
 
-  const double y = x[kY], yd = x[kYd], psi = x[kPsi], psid = x[kPsid], beta = x[kBeta];
-  const double yr[2] = {flex ? x[kRailL] : 0.0, flex ? x[kRailR] : 0.0};
-  const double yrd[2] = {flex ? x[kRailLd] : 0.0, flex ? x[kRailRd] : 0.0};
+  w.y = x[kY], w.yd = x[kYd], w.psi = x[kPsi], w.psid = x[kPsid], w.beta = x[kBeta];
+  for (int i = 0; i < 2; ++i) {
+    w.yr[i] = flex ? x[i == 0 ? kRailL : kRailR] : 0.0;
+    w.yrd[i] = flex ? x[i == 0 ? kRailLd : kRailRd] : 0.0;
+  }
   // Relative coordinates q = (u_L, u_R, psi), u_i = y - y_ri, and their rates. Locked: u_k (rigid rails: both).
-  const double u[2] = {y - yr[0], y - yr[1]};
-  double qd[3] = {yd - yrd[0], yd - yrd[1], psid};
+  const double u[2] = {w.y - w.yr[0], w.y - w.yr[1]};
+  w.qd[0] = w.yd - w.yrd[0];
+  w.qd[1] = w.yd - w.yrd[1];
+  w.qd[2] = w.psid;
   if (locked) {
-    qd[k2] = 0;
-    if (!flex) qd[1 - k2] = 0;
+    w.qd[k2] = 0;
+    if (!flex) w.qd[1 - k2] = 0;
   }
 
   // Geometry. In two-point contact the constraint and the tread contact come from the tread side of the jump,
@@ -382,135 +437,146 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   bool geometry_ok = true;
   if (locked) {
     RelativeConstraint flange_side;
-    locked_constraint(k2, u, psi, g, flange_side);
-    extra = g.wheel[k2];                       // the tread contact of wheel k2
-    g.wheel[k2] = flange_side.wheel[k2];       // its flange contact
+    locked_constraint(k2, u, w.psi, g, flange_side);
+    extra = g.wheel[k2];                  // the tread contact of wheel k2
+    g.wheel[k2] = flange_side.wheel[k2];  // its flange contact
     geometry_ok = flange_side.converged;
   } else {
-    constraint(u, psi, g);
+    constraint(u, w.psi, g);
   }
   if (!geometry_ok || !g.converged) {  // a per-side solve of flexible rails failed: the evaluation fails
     e.converged = false;
     e.iterations = 0;
     return false;
   }
-  const double z = g.z, phi = g.phi;
-  double zd = 0, phid = 0, Qz = 0, Qphi = 0;
+  w.z = g.z;
   for (int i = 0; i < 3; ++i) {
-    zd += g.z_q[i] * qd[i];
-    phid += g.phi_q[i] * qd[i];
+    w.zd += g.z_q[i] * w.qd[i];
+    w.phid += g.phi_q[i] * w.qd[i];
     for (int j = 0; j < 3; ++j) {
-      Qz += g.z_qq[i][j] * qd[i] * qd[j];
-      Qphi += g.phi_qq[i][j] * qd[i] * qd[j];
+      w.Qz += g.z_qq[i][j] * w.qd[i] * w.qd[j];
+      w.Qphi += g.phi_qq[i][j] * w.qd[i] * w.qd[j];
     }
   }
-  e.zd = zd;
-  e.phid = phid;
-  e.mode = mode;
+  e.zd = w.zd;
+  e.phid = w.phid;
+  e.mode = w.mode;
 
-  const Frame f = frame_of(psi, phi);
-  const double cph = f.cph, sph = f.sph;
+  w.f = frame_of(w.psi, g.phi);
+  const Frame& f = w.f;
   const Vector3d e3(0, 0, 1);
-
-  const double omega2 = V / r0_ + beta;  // absolute axle spin
-  e.spin_rate = omega2;
-  const Vector3d omega_F = omega_T + psid * e3 + phid * f.e1;
-  const Vector3d omega_abs = omega_F + (omega2 - omega_F.dot(f.e2p)) * f.e2p;
-  const Vector3d rho(0, y, r0_ + z);
-  const Vector3d v_cg = Vector3d(V, 0, 0) + omega_T.cross(rho) + Vector3d(0, yd, zd);
+  w.omega2 = V / r0_ + w.beta;
+  e.spin_rate = w.omega2;
+  const Vector3d omega_F = w.omega_T + w.psid * e3 + w.phid * f.e1;
+  const Vector3d omega_abs = omega_F + (w.omega2 - omega_F.dot(f.e2p)) * f.e2p;
+  const Vector3d rho(0, w.y, r0_ + w.z);
+  const Vector3d v_cg = Vector3d(V, 0, 0) + w.omega_T.cross(rho) + Vector3d(0, w.yd, w.zd);
 
   // Contact kinematics (independent of the normal forces). Contacts 0 and 1 are those of the left and right
   // wheels; contact 2, in two-point contact, the tread contact of wheel k2.
-  const int nc = locked ? 3 : 2;
-  e.contacts = nc;
-  ContactFrame cf[3];
-  for (int c = 0; c < nc; ++c) {
+  w.nc = locked ? 3 : 2;
+  e.contacts = w.nc;
+  for (int c = 0; c < w.nc; ++c) {
     const int i = c < 2 ? c : k2;
     const double s = i == 0 ? 1.0 : -1.0;
     ContactState& cs = e.contact[c];
     cs.wheel = i;
     cs.geometry = c < 2 ? g.wheel[c] : extra;
-    cf[c] = contact_frame(f, s, cs.geometry, config_.terms.contact_lead);
-    const Vector3d v = v_cg + omega_abs.cross(cf[c].p) - Vector3d(0, yrd[i], 0);
-    cs.xi = v.dot(cf[c].t1) / V;
-    cs.eta = v.dot(cf[c].t2) / V;
-    cs.spin = config_.contact.spin_creep ? omega_abs.dot(cf[c].n) / V : 0.0;
-    cs.lead = cs.geometry.r * cf[c].st;
+    w.cf[c] = contact_frame(f, s, cs.geometry, config_.terms.contact_lead);
+    const Vector3d v = v_cg + omega_abs.cross(w.cf[c].p) - Vector3d(0, w.yrd[i], 0);
+    cs.xi = v.dot(w.cf[c].t1) / V;
+    cs.eta = v.dot(w.cf[c].t2) / V;
+    cs.spin = config_.contact.spin_creep ? omega_abs.dot(w.cf[c].n) / V : 0.0;
+    cs.lead = cs.geometry.r * w.cf[c].st;
   }
+  return true;
+}
 
-  // External loads other than the contacts: force and moment about the cg, in the track frame.
+// External loads other than the contacts (force and moment about the cg, in the track frame), the primary
+// suspension, gravity with the track frame's centripetal acceleration, and the frame rates with the track's.
+void WheelsetModel::applied_loads(Work& w) const {
+  const double m = config_.inertia.mass, V = config_.speed;
+  const Frame& f = w.f;
+  const Vector3d e3(0, 0, 1);
   // Moments reach the axle through its bearings, which carry no torque about the axle: an applied yaw moment acts
   // about z_T with its axle component removed.
   const Loads& L = config_.loads;
-  Vector3d F_ext(0, L.lateral_force, 0);
-  Vector3d M_ext = L.yaw_moment * (e3 - e3.dot(f.e2p) * f.e2p);
-  double P_potential = 0;  // constant vertical load at the cg is conservative: potential P z
-  if (L.mode == LoadMode::cg) {
-    F_ext.z() -= L.cg_vertical;
-    P_potential = L.cg_vertical * z;
+  w.F_ext = Vector3d(0, L.lateral_force, 0);
+  w.M_ext = L.yaw_moment * (e3 - e3.dot(f.e2p) * f.e2p);
+  if (L.mode == LoadMode::cg) {  // a constant vertical load at the cg is conservative: potential P z
+    w.F_ext.z() -= L.cg_vertical;
+    w.P_potential = L.cg_vertical * w.z;
   } else {
     const double P[2] = {L.wheel_left, L.wheel_right};
     for (int i = 0; i < 2; ++i) {
       const double s = i == 0 ? 1.0 : -1.0;
       const Vector3d Fj = -P[i] * f.e3p, pj = s * L.journal_half_spacing * f.e2p;
-      F_ext += Fj;
-      M_ext += pj.cross(Fj);
+      w.F_ext += Fj;
+      w.M_ext += pj.cross(Fj);
     }
   }
   // Primary suspension: lateral spring-dampers at the cg, longitudinal ones at the journals +-b e2' acting along
   // x_T on the journals' longitudinal displacement -s b sin(psi) cos(phi).
   const Suspension& S = config_.suspension;
-  double suspension_energy = 0;
   if (S.enabled) {
-    F_ext.y() -= 2 * (S.lateral_stiffness * y + S.lateral_damping * yd);
-    suspension_energy += S.lateral_stiffness * y * y;
-    const Vector3d e2p_rate = (psid * e3 + phid * f.e1).cross(f.e2p);
+    w.F_ext.y() -= 2 * (S.lateral_stiffness * w.y + S.lateral_damping * w.yd);
+    w.suspension_energy += S.lateral_stiffness * w.y * w.y;
+    const Vector3d e2p_rate = (w.psid * e3 + w.phid * f.e1).cross(f.e2p);
     for (int i = 0; i < 2; ++i) {
       const double s = i == 0 ? 1.0 : -1.0;
       const Vector3d pj = s * S.half_spacing * f.e2p;
       const double dx = pj.x(), dxd = s * S.half_spacing * e2p_rate.x();
       const Vector3d Fj(-S.longitudinal_stiffness * dx - S.longitudinal_damping * dxd, 0, 0);
-      F_ext += Fj;
-      M_ext += pj.cross(Fj);
-      suspension_energy += 0.5 * S.longitudinal_stiffness * dx * dx;
+      w.F_ext += Fj;
+      w.M_ext += pj.cross(Fj);
+      w.suspension_energy += 0.5 * S.longitudinal_stiffness * dx * dx;
     }
   }
-  // Gravity and the track frame's centripetal acceleration (spec §5.2).
-  const double g_lat = m * (kap * V * V * cse - gravity * sse);
-  const double g_vert = -m * (kap * V * V * sse + gravity * cse);
+  // Gravity and the track frame's centripetal acceleration (docs/model.md §12.1, §12.9).
+  w.g_lat = m * (w.kap * V * V * w.cse - gravity * w.sse);
+  w.g_vert = -m * (w.kap * V * V * w.sse + gravity * w.cse);
+  // Effective frame rates including the track's rotation (docs/model.md §12.1, §5.3).
+  w.psid_e = w.psid + w.omega_T.z();
+  w.phid_e = w.phid + w.cant_rate;
+}
 
-  // Effective frame rates including the track's rotation (spec §5.2).
-  const double psid_e = psid + omega_T.z();
-  const double phid_e = phid + cant_rate;
-  const double W = axle_load();
-  const double Iy_gyro = config_.terms.gyroscopic ? Iy : 0.0;
-
-  // The linear system. Unknowns: ydd (absent when locked on rigid rails), psidd, the normal forces, the rail
-  // accelerations (flexible). Rows: lateral, vertical, roll, yaw, the rails, and, when locked on flexible rails,
-  // the constraint ydd = ydd_rk. The matrix depends on the geometry only. Locked, the third normal force is the
-  // additional unknown: on rigid rails in place of ydd, on flexible rails with the constraint's row.
-  const bool has_ydd = !locked || flex;
-  const int iy = has_ydd ? 0 : -1, ipsi = has_ydd ? 1 : 0, iN = ipsi + 1, ir = iN + nc;
-  const int n = ir + (flex ? 2 : 0);
-  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
-  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
-  Mat A = Mat::Zero(n, n);
+// The linear system. Unknowns: ydd (absent when locked on rigid rails), psidd, the normal forces, the rail
+// accelerations (flexible). Rows: lateral, vertical, roll, yaw, the rails, and, when locked on flexible rails,
+// the constraint ydd = ydd_rk. The matrix depends on the geometry only. Locked, the third normal force is the
+// additional unknown: on rigid rails in place of ydd, on flexible rails with the constraint's row.
+void WheelsetModel::assemble(const Evaluation& e, Work& w) const {
+  const Inertia& in = config_.inertia;
+  const double m = in.mass, Ix = in.roll_inertia, Iz = in.yaw_inertia;
+  const double Iy_gyro = config_.terms.gyroscopic ? in.spin_inertia : 0.0;
+  const RelativeConstraint& g = e.g;
+  const Frame& f = w.f;
+  const bool flex = w.flex;
+  const int nc = w.nc;
+  w.has_ydd = !w.locked || flex;
+  w.iy = w.has_ydd ? 0 : -1;
+  w.ipsi = w.has_ydd ? 1 : 0;
+  w.iN = w.ipsi + 1;
+  w.ir = w.iN + nc;
+  w.n = w.ir + (flex ? 2 : 0);
+  const int iy = w.iy, ipsi = w.ipsi, iN = w.iN, ir = w.ir, n = w.n;
+  Mat& A = w.A;
+  A = Mat::Zero(n, n);
   const double mr = config_.rails.mass;
-  if (has_ydd) {
+  if (w.has_ydd) {
     A(0, iy) = m;
     A(1, iy) = m * (g.z_q[0] + g.z_q[1]);
     A(2, iy) = Ix * (g.phi_q[0] + g.phi_q[1]);
   }
   A(1, ipsi) = m * g.z_q[2];
   A(2, ipsi) = Ix * g.phi_q[2];
-  A(3, ipsi) = Iz * cph;
+  A(3, ipsi) = Iz * f.cph;
   for (int c = 0; c < nc; ++c) {
-    const Vector3d pxn = cf[c].p.cross(cf[c].n);
-    A(0, iN + c) = -cf[c].n.y();
-    A(1, iN + c) = -cf[c].n.z();
+    const Vector3d pxn = w.cf[c].p.cross(w.cf[c].n);
+    A(0, iN + c) = -w.cf[c].n.y();
+    A(1, iN + c) = -w.cf[c].n.z();
     A(2, iN + c) = -pxn.dot(f.e1);
     A(3, iN + c) = -pxn.dot(f.e3p);
-    if (flex) A(4 + e.contact[c].wheel, iN + c) = cf[c].n.y();  // each rail carries its wheel's lateral force
+    if (flex) A(4 + e.contact[c].wheel, iN + c) = w.cf[c].n.y();  // each rail carries its wheel's lateral force
   }
   if (flex) {
     for (int i = 0; i < 2; ++i) {
@@ -519,41 +585,50 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
       A(2, ir + i) = -Ix * g.phi_q[i];
       A(4 + i, ir + i) = mr;
     }
-    if (locked) {  // u_k locked: y'' = y_rk''
+    if (w.locked) {  // u_k locked: y'' = y_rk''
       A(6, iy) = 1;
-      A(6, ir + k2) = -1;
+      A(6, ir + w.k2) = -1;
     }
   }
   // Rows 0..3 are the body equations, 4, 5 the rails (when flexible), 6 the lock; as many as unknowns (4, 6 or 7).
-  const SmallLU lu(A);
 
-  const double tol = config_.contact.normal_tolerance * W;
-  Vec sol(n);
-  e.converged = false;
   // Kalker's coefficients depend on the ellipse's shape a/b = ka/kb only, not on N: once per evaluation.
-  contact::KalkerCoefficients kalker[3];
-  for (int c = 0; c < nc; ++c)
-    kalker[c] = kalker_.at(e.contact[c].geometry.ka / e.contact[c].geometry.kb);
+  for (int c = 0; c < nc; ++c) w.kalker[c] = kalker_.at(e.contact[c].geometry.ka / e.contact[c].geometry.kb);
   // The right-hand side is affine in the creep forces: b = b0 + sum_c C_c (Fx, Fy, Mz)_c. The columns of C_c are
   // the lateral and vertical components and the moments about e1 and e3' of a unit force along t1 and along t2 at
   // p and of a unit spin moment about n; on flexible rails the wheel's rail takes minus the lateral component.
-  Vec b0 = Vec::Zero(n);
-  b0(0) = F_ext.y() + g_lat;
-  b0(1) = F_ext.z() + g_vert - m * Qz;
-  b0(2) = M_ext.dot(f.e1) - Ix * psid_e * psid_e * sph * cph + Iy_gyro * omega2 * psid_e * cph - Ix * Qphi;
-  b0(3) = M_ext.dot(f.e3p) + 2 * Iz * psid_e * phid_e * sph - Iy_gyro * omega2 * phid_e - Iz * cph * omega_Tz_rate;
+  const double sph = f.sph, cph = f.cph, psid_e = w.psid_e, phid_e = w.phid_e, omega2 = w.omega2;
+  Vec& b0 = w.b0;
+  b0 = Vec::Zero(n);
+  b0(0) = w.F_ext.y() + w.g_lat;
+  b0(1) = w.F_ext.z() + w.g_vert - m * w.Qz;
+  b0(2) = w.M_ext.dot(f.e1) - Ix * psid_e * psid_e * sph * cph + Iy_gyro * omega2 * psid_e * cph - Ix * w.Qphi;
+  b0(3) = w.M_ext.dot(f.e3p) + 2 * Iz * psid_e * phid_e * sph - Iy_gyro * omega2 * phid_e - Iz * cph * w.omega_Tz_rate;
   if (flex)
-    for (int i = 0; i < 2; ++i) b0(4 + i) = -config_.rails.damping * yrd[i] - config_.rails.stiffness * yr[i];
-  Eigen::Matrix<double, 4, 3> C[3];
+    for (int i = 0; i < 2; ++i) b0(4 + i) = -config_.rails.damping * w.yrd[i] - config_.rails.stiffness * w.yr[i];
   for (int c = 0; c < nc; ++c) {
-    const Vector3d pxt1 = cf[c].p.cross(cf[c].t1), pxt2 = cf[c].p.cross(cf[c].t2);
-    C[c] << cf[c].t1.y(), cf[c].t2.y(), 0,  //
-        cf[c].t1.z(), cf[c].t2.z(), 0,      //
-        pxt1.dot(f.e1), pxt2.dot(f.e1), cf[c].n.dot(f.e1),  //
-        pxt1.dot(f.e3p), pxt2.dot(f.e3p), cf[c].n.dot(f.e3p);
+    const ContactFrame& cf = w.cf[c];
+    const Vector3d pxt1 = cf.p.cross(cf.t1), pxt2 = cf.p.cross(cf.t2);
+    w.C[c] << cf.t1.y(), cf.t2.y(), 0,         //
+        cf.t1.z(), cf.t2.z(), 0,               //
+        pxt1.dot(f.e1), pxt2.dot(f.e1), cf.n.dot(f.e1),  //
+        pxt1.dot(f.e3p), pxt2.dot(f.e3p), cf.n.dot(f.e3p);
   }
+}
+
+// The normal forces: a quasi-Newton iteration (docs/model.md §5.4) on the creep forces' dependence on N, carrying
+// its memory from one evaluation to the next; then the accelerations of the accepted solution.
+bool WheelsetModel::solve_normal_forces(Evaluation& e, NormalForceMemory& memory, Work& w) const {
+  const double V = config_.speed, W = axle_load(), t = w.t;
+  const bool flex = w.flex;
+  const int nc = w.nc;
+  const SmallLU lu(w.A);
+  const double tol = config_.contact.normal_tolerance * W;
+  Vec& sol = w.sol;
+  sol = Vec(w.n);
+  e.converged = false;
   auto solve_for = [&](const double Nin[3], double Nout[3]) {
-    Vec b = b0;
+    Vec b = w.b0;
     for (int c = 0; c < nc; ++c) {
       ContactState& cs = e.contact[c];
       const double Ni = std::max(Nin[c], 0.0);
@@ -565,19 +640,19 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
       ci.elastic = config_.contact.elastic;
       ci.mu = cs.geometry.flange ? config_.contact.mu_flange : config_.contact.mu_tread;
       ci.speed = V;
-      ci.kalker = &kalker[c];
+      ci.kalker = &w.kalker[c];
       const contact::CreepForce F = ci.mu > 0 ? law_->evaluate({cs.xi, cs.eta, cs.spin}, ci) : contact::CreepForce{};
       cs.Fx = F.Fx;
       cs.Fy = F.Fy;
       cs.Mz = config_.contact.spin_moment ? F.Mz : 0.0;
       cs.a = ci.a;
       cs.b = ci.b;
-      const Eigen::Vector4d bc = C[c] * Vector3d(cs.Fx, cs.Fy, cs.Mz);
+      const Eigen::Vector4d bc = w.C[c] * Vector3d(cs.Fx, cs.Fy, cs.Mz);
       b.head<4>() += bc;
       if (flex) b(4 + cs.wheel) -= bc(0);
     }
     lu.solve(b.data(), sol.data());
-    for (int c = 0; c < nc; ++c) Nout[c] = sol(iN + c);
+    for (int c = 0; c < nc; ++c) Nout[c] = sol(w.iN + c);
   };
 
   // Quasi-Newton iteration on F(N) = G(N) - N, G(N) the normal forces of the linear solve with the creep forces at
@@ -643,7 +718,8 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   e.iterations = it;
   if (!e.converged) return false;
   // sol, the creep forces and the accelerations are those of the accepted Nv (its residual is below tol).
-  double N[3] = {Nv(0), Nv(1), Nv(2)};
+  double* N = w.N;
+  for (int c = 0; c < 3; ++c) N[c] = Nv(c);
   memory.H = H;
   // The rate from the previous evaluation to this one, where the change of N stands well above the iteration's
   // tolerance (between close evaluations, as in a root search, the difference is round-off: keep the rate).
@@ -662,21 +738,29 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
   memory.t_N = t;
   memory.contacts = nc;
 
-  e.ydd = has_ydd ? sol(iy) : 0.0;
-  e.psidd = sol(ipsi);
-  e.rail_acc[0] = flex ? sol(ir) : 0.0;
-  e.rail_acc[1] = flex ? sol(ir + 1) : 0.0;
+  e.ydd = w.has_ydd ? sol(w.iy) : 0.0;
+  e.psidd = sol(w.ipsi);
+  e.rail_acc[0] = flex ? sol(w.ir) : 0.0;
+  e.rail_acc[1] = flex ? sol(w.ir + 1) : 0.0;
+  return true;
+}
 
-  // Forces, spin equation and derailment quantities.
-  Vector3d M_axle = M_ext;
+// Contact forces, L/V, the spin equation, the derivatives and the mechanical energy.
+void WheelsetModel::outputs(double* dxdt, Evaluation& e, Work& w) const {
+  const Inertia& in = config_.inertia;
+  const double m = in.mass, Ix = in.roll_inertia, Iz = in.yaw_inertia, Iy = in.spin_inertia;
+  const Frame& f = w.f;
+  const bool flex = w.flex;
+  Vector3d M_axle = w.M_ext;
   e.lateral_total = 0;
   e.yaw_total = 0;
   Vector3d wheel_force[2] = {Vector3d::Zero(), Vector3d::Zero()};
-  for (int c = 0; c < nc; ++c) {
+  for (int c = 0; c < w.nc; ++c) {
     ContactState& cs = e.contact[c];
-    cs.N = N[c];
-    cs.force = N[c] * cf[c].n + cs.Fx * cf[c].t1 + cs.Fy * cf[c].t2;
-    const Vector3d M = cf[c].p.cross(cs.force) + cs.Mz * cf[c].n;
+    const ContactFrame& cf = w.cf[c];
+    cs.N = w.N[c];
+    cs.force = w.N[c] * cf.n + cs.Fx * cf.t1 + cs.Fy * cf.t2;
+    const Vector3d M = cf.p.cross(cs.force) + cs.Mz * cf.n;
     M_axle += M;
     e.lateral_total += cs.force.y();
     e.yaw_total += M.z();
@@ -688,32 +772,32 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
     e.V[i] = wheel_force[i].z();
     e.LV[i] = e.V[i] > 0 ? e.L[i] / e.V[i] : 0.0;
   }
-  // beta is the perturbation of the ABSOLUTE axle spin, so I_y d(omega_2)/dt = M . e2' holds exactly (the spec's
-  // -I_y d(kappa V sin phi_se)/dt term belongs to a spin measured relative to the track frame).
+  // beta is the perturbation of the ABSOLUTE axle spin, so I_y d(omega_2)/dt = M . e2' holds exactly (the
+  // reference formulation's -I_y d(kappa V sin phi_se)/dt term, docs/model.md §12.9, belongs to a spin measured
+  // relative to the track frame).
   e.betad = M_axle.dot(f.e2p) / Iy;
 
-  dxdt[kY] = locked && !flex ? 0.0 : yd;
+  dxdt[kY] = w.locked && !flex ? 0.0 : w.yd;
   dxdt[kYd] = e.ydd;
-  dxdt[kPsi] = psid;
+  dxdt[kPsi] = w.psid;
   dxdt[kPsid] = e.psidd;
   dxdt[kBeta] = e.betad;
   if (flex) {
-    dxdt[kRailL] = yrd[0];
+    dxdt[kRailL] = w.yrd[0];
     dxdt[kRailLd] = e.rail_acc[0];
-    dxdt[kRailR] = yrd[1];
+    dxdt[kRailR] = w.yrd[1];
     dxdt[kRailRd] = e.rail_acc[1];
   }
 
   // Mechanical energy (tangent track; exact for the non-spinning-frame kinetic energy).
-  const double omega1 = phid, omega3 = psid * cph;
-  e.energy = 0.5 * m * (yd * yd + zd * zd) + 0.5 * Ix * omega1 * omega1 + 0.5 * Iz * omega3 * omega3 +
-             0.5 * Iy * omega2 * omega2 + m * gravity * z + P_potential;
+  const double omega1 = w.phid, omega3 = w.psid * f.cph;
+  e.energy = 0.5 * m * (w.yd * w.yd + w.zd * w.zd) + 0.5 * Ix * omega1 * omega1 + 0.5 * Iz * omega3 * omega3 +
+             0.5 * Iy * w.omega2 * w.omega2 + m * gravity * w.z + w.P_potential;
   if (flex) {
     const Rails& R = config_.rails;
-    for (int i = 0; i < 2; ++i) e.energy += 0.5 * R.mass * yrd[i] * yrd[i] + 0.5 * R.stiffness * yr[i] * yr[i];
+    for (int i = 0; i < 2; ++i) e.energy += 0.5 * R.mass * w.yrd[i] * w.yrd[i] + 0.5 * R.stiffness * w.yr[i] * w.yr[i];
   }
-  e.energy += suspension_energy;
-  return true;
+  e.energy += w.suspension_energy;
 }
 
 }  // namespace wheelset::dynamics

@@ -1,5 +1,5 @@
 #pragma once
-// Nagurka's non-linear wheelset model (spec model.md §1-§5, corrections §0.4; docs/model.md §5).
+// Nagurka's non-linear wheelset model (docs/model.md §5; reference equations §12.1-§12.9, labels E1-E12 in §12.18).
 // Degrees of freedom: lateral displacement y, yaw psi, spin perturbation beta (absolute axle spin
 // omega_2 = V/r0 + beta) and, for flexible rails, each rail's lateral displacement. Vertical displacement z and
 // roll phi follow from the contact constraint z(u_L, u_R, psi), phi(u_L, u_R, psi) with u_i the wheelset
@@ -125,7 +125,7 @@ class WheelsetModel {
   /// position compared with the contact jumps and climb limits (events).
   double contact_position(int k, const double* x) const;
 
-  /// Normalised lateral force sum(F_y)/(mu W) and yaw moment sum(M_z)/(mu W a) (spec §7.3).
+  /// Normalised lateral force sum(F_y)/(mu W) and yaw moment sum(M_z)/(mu W a) (docs/model.md §12.11).
   double normalized_lateral_force(const Evaluation& e) const;
   double normalized_yaw_moment(const Evaluation& e) const;
 
@@ -137,6 +137,13 @@ class WheelsetModel {
                          RelativeConstraint& flange) const;
   void constraint_at_jump(int k, double y_jump, const double u[2], double psi, RelativeConstraint& inner,
                           RelativeConstraint& outer) const;
+  // The stages of evaluate(), sharing what each computes in a Work (model.cpp).
+  struct Work;
+  bool kinematics(const double* x, Evaluation& e, Work& w) const;
+  void applied_loads(Work& w) const;
+  void assemble(const Evaluation& e, Work& w) const;
+  bool solve_normal_forces(Evaluation& e, NormalForceMemory& memory, Work& w) const;
+  void outputs(double* dxdt, Evaluation& e, Work& w) const;
 
   ModelConfig config_;
   std::shared_ptr<const GeometrySource> geometry_;
@@ -147,7 +154,7 @@ class WheelsetModel {
   GeometryLimits limits_;
 };
 
-/// Nadal's limit (tan d - mu)/(1 + mu tan d) for flange angle d [rad] and friction mu (spec §7.2).
+/// Nadal's limit (tan d - mu)/(1 + mu tan d) for flange angle d [rad] and friction mu (docs/model.md §12.11).
 double nadal_limit(double flange_angle, double mu);
 
 }  // namespace wheelset::dynamics
