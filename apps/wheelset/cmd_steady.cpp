@@ -1,4 +1,4 @@
-// wheelset steady: steady-state curving and steering (spec §6), at one point or on a grid.
+// wheelset steady: steady-state curving and steering (docs/model.md §6), at one point or on a grid.
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>

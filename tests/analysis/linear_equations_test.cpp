@@ -1,12 +1,12 @@
-// Term-by-term check of the linear equations of the free wheelset (spec §8.1 with the corrections E4-E8 of §0.4)
+// Term-by-term check of the linear equations of the free wheelset (docs/model.md §12.12 with the corrections E4-E8)
 // against the numerical linearisation of the full non-linear right-hand side (analysis::jacobian), on the exact
 // cone-on-knife-edge geometry (tests/dynamics/cone_knife_edge.hpp) with the Table 1 wheelset, W at the cg and the
-// classical linear analysis (Kalker's linear law, coefficients frozen at the static load W/2, spec §0.4 E9).
-// tests/analysis/stability_test.cpp compares critical speeds and frequencies; this file compares every entry of
+// classical linear analysis (Kalker's linear law, coefficients frozen at the static load W/2, docs/model.md §12.12,
+// E9). tests/analysis/stability_test.cpp compares critical speeds and frequencies; this file compares every entry of
 // the rows y'' and psi'' of the Jacobian, at several speeds and with the gyroscopic and spin-moment terms switched
 // off to isolate G and the M3 (f23, f33) terms.
 //
-// The linear equations (states y, y', psi, psi'; beta decouples), coefficients named as in the spec:
+// The linear equations (states y, y', psi, psi'; beta decouples), coefficients named as in docs/model.md §12.12:
 //   m_e y''   + c_yy y'   + c_ypsi psi'   + k_yy y   + k_ypsi psi   = 0
 //   I_z psi'' + c_psiy y' + c_psipsi psi' + k_psiy y + k_psipsi psi = 0
 // with (E5) lambda = dr_L/dy and (E6) c_y = (1 + r0 phi') cos d0 + a phi' sin d0:
@@ -23,14 +23,14 @@
 // each wheel (along its t2, outwards) works through the change of its lever with the position:
 //   K_c,yy     = -2 F_c d(c_y,L)/dy = -2 F_c [cos d0 phi' lambda + sin d0 (z'' - phi' + phi' da_L/dy)]
 //   K_c,psipsi = -2 F_c sin d0 (r0 + a tan d0 + z_psipsi) = -2 f23 tan^2 d0      (contact lead theta = +-tan d0 psi)
-// Braked equilibrium (not in the spec; the terms in [ ] and rho, all 1e-7 to 1e-6 of their coefficients): the
+// Braked equilibrium (not classical; the terms in [ ] and rho, all 1e-7 to 1e-6 of their coefficients): the
 // static spin moments +-M_0 = +-f33 sin d0/r0 act about normals inclined by d0 to the vertical, so they brake the
 // axle; longitudinal creep forces T1_0 = -M_0 sin d0/r0 on each wheel balance them, and the axle spins at
 // omega_2 = rho V/r0, rho = 1 - xi_eq, xi_eq = f33 sin^2 d0 rho/(f11 r0^2). Without the spin moment rho = 1 and
 // T1_0 = M_0 = 0.
 // On a cone the contact angle relative to the axle does not change (d' = 0): the d' terms vanish here (untested).
 // The f33 term of c_psipsi carries cos^2 d0 (the spin creepage sum is 2 cos d0 psi'/V and the spin moment acts about
-// the normal, whose yaw component is cos d0): spec §8.1 writes 2 f33/V, 0.25 % higher for a 1:20 cone.
+// the normal, whose yaw component is cos d0): the classical form has 2 f33/V, 0.25 % higher for a 1:20 cone.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -124,7 +124,7 @@ contact::CreepStiffness frozen_creep_coefficients(const dynamics::WheelsetModel&
   return contact::creep_stiffness(a, b, el.G, contact::kalker_coefficients(a / b, el.nu));
 }
 
-// The closed-form linear equations of spec §8.1 with E4-E8 (see the header comment for every coefficient).
+// The closed-form linear equations of docs/model.md §12.12 with E4-E8 (see the header comment for every coefficient).
 struct LinearEquations {
   double m_e = 0, I_z = 0;
   double c_yy = 0, c_ypsi = 0, k_yy = 0, k_ypsi = 0;
@@ -264,7 +264,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& pinfo) { return std::string(pinfo.param.name); });
 
 TEST(LinearEquations, GeometryConstantsOfTheExactConeMatchTheSpecFormulas) {
-  // The finite differences of the exact geometry used above against the closed forms of the spec: phi' (§8.1),
+  // The finite differences of the exact geometry used above against the closed forms of docs/model.md §12.4: phi',
   // z''(0) (E4), lambda = dr/dy (E5), z_psipsi (E1), d' = 0 and, from the contact's axial coordinate
   // a_L = (a0 - y) cos phi - (r0 + z) sin phi, da_L/dy = -(1 + r0 phi').
   const ConeGeometry g = cone_geometry(*cone());
@@ -309,7 +309,7 @@ TEST(LinearEquations, GyroscopicTermsAreTheSkewPairG) {
 TEST(LinearEquations, SpinMomentTermsAreTheYawF23AndF33TermsAndTheBrakedEquilibrium) {
   // The spin moment M3 = f23 eta - f33 phi_s (E7): psi''/y' by +2 f23 c_y cos d0/(V I_z), psi''/psi by
   // -2 f23/I_z and psi''/psi' by -2 f33 cos^2 d0/(V I_z), the last 1e-5 of its entry.
-  // Not in the spec: the static spin moments +-M_0 = +-f33 sin d0/r0 (4.09 N m) act about normals inclined by d0, so
+  // Not classical: the static spin moments +-M_0 = +-f33 sin d0/r0 (4.09 N m) act about normals inclined by d0, so
   // they brake the axle by 2 M_0 sin d0 (0.41 N m). The equilibrium spins slower, beta_eq = -xi_eq V/r0 with
   // xi_eq = f33 sin^2 d0/(f11 r0^2) = 6.2e-8, and the longitudinal creep forces T1_0 = -0.486 N per wheel add
   // 2 T1_0 da_L/dy + 2 f11 a lambda (rho - 1)/r0 = +0.91 N m/m to k_psiy (6e-7 of it) and
@@ -324,8 +324,8 @@ TEST(LinearEquations, SpinMomentTermsAreTheYawF23AndF33TermsAndTheBrakedEquilibr
 }
 
 TEST(LinearEquations, CamberForceCorrectionsMatchTheSpecPrototypeAndAreResolved) {
-  // E8 and the spec prototype's figures (spec §0.4, E7-E9; its f23 = 15.2 kN m, its elastic constants unstated,
-  // hence 1 %): K_c,yy -12.8 N/m, K_c,psipsi about -76 N m/rad, k_yy 12,451 N/m, k_psipsi 27,089 N m/rad and
+  // E8 and the reference prototype's figures (docs/model.md §12.15, E7-E9; its f23 = 15.2 kN m, its elastic constants
+  // unstated, hence 1 %): K_c,yy -12.8 N/m, K_c,psipsi about -76 N m/rad, k_yy 12,451 N/m, k_psipsi 27,089 N m/rad and
   // -3,337 N m/rad without the spin moment. The corrections are more than 1e4 times the tolerances used above.
   const dynamics::WheelsetModel m = cone_factory({}).at_speed(20);
   const LinearEquations L = closed_form(m, cone_geometry(*cone()));

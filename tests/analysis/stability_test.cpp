@@ -1,6 +1,6 @@
 // Linear stability cross-checks: the numerical linearisation of the non-linear model on the
-// exact cone-on-knife-edge geometry against (a) the closed-form 2-DOF critical speed of spec §8.3 and (b) the
-// critical speeds of an independent prototype of the spec (§0.4: Table 1 wheelset, W = 89,457 N, 1:20 cone,
+// exact cone-on-knife-edge geometry against (a) the closed-form 2-DOF critical speed of docs/model.md §12.14 and (b)
+// the critical speeds of an independent prototype (docs/model.md §12.15: Table 1 wheelset, W = 89,457 N, 1:20 cone,
 // 0.254 m rail crown for the Hertz ellipse, Kalker linear creep with coefficients frozen at the static load).
 #include "wheelset/analysis/stability.hpp"
 
@@ -42,7 +42,7 @@ ModelFactory cone_factory(bool lead, bool spin, bool gyro, bool m3) {
 struct PrototypeCase {
   const char* name;
   bool lead, spin, gyro, m3;
-  double critical_speed;  // m/s, spec §0.4
+  double critical_speed;  // m/s, docs/model.md §12.15
 };
 void PrintTo(const PrototypeCase& c, std::ostream* os) { *os << c.name; }
 
@@ -50,7 +50,7 @@ class AgainstSpecPrototype : public ::testing::TestWithParam<PrototypeCase> {};
 
 TEST_P(AgainstSpecPrototype, CriticalSpeedMatchesWithinOnePercent) {
   // The prototype's elastic constants are not stated; the terms that set the critical speed (K_g, K_psig, the
-  // spin-creep force) barely depend on them (spec §0.4), hence 1%.
+  // spin-creep force) barely depend on them (docs/model.md §12.15), hence 1%.
   const PrototypeCase& p = GetParam();
   const CriticalSpeed c = critical_speed(cone_factory(p.lead, p.spin, p.gyro, p.m3), 0.3, 12, 24, 1e-4);
   ASSERT_TRUE(c.found) << c.message;
@@ -68,7 +68,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& pinfo) { return std::string(pinfo.param.name); });
 
 TEST(Stability, HuntingFrequencyAt30MetresPerSecondMatchesThePrototype) {
-  // Spec §0.4: 1.90 Hz with all terms (Klingel with lambda_e: 1.93 Hz).
+  // docs/model.md §12.15: 1.90 Hz with all terms (Klingel with lambda_e: 1.93 Hz).
   const StabilityPoint p = stability_at(cone_factory(true, true, true, true), 30);
   ASSERT_TRUE(p.has_hunting);
   EXPECT_TRUE(near_rel(p.hunting.frequency, 1.90, 0.01));
@@ -76,7 +76,7 @@ TEST(Stability, HuntingFrequencyAt30MetresPerSecondMatchesThePrototype) {
 }
 
 TEST(Stability, ReducedModelMatchesTheClosedForm2DofCriticalSpeed) {
-  // Spec §8.3 with the effective coefficients of the linearised constraint (spec §0.4 E5, E6):
+  // docs/model.md §12.14 with the effective coefficients of the linearised constraint (E5, E6):
   // m -> m_e = m + I_x phi'^2, P = 2 f22 c_y^2, D = 2 f22 c_y / cos(d0), Q = 2 f11 a^2, C = 2 f11 a lambda_e / r0,
   // K = W z''(0), c_y = (1 + r0 phi') cos d0 + a phi' sin d0, with the contact lead, spin creep, gyroscopic terms
   // and spin moment switched off.

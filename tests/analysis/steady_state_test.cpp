@@ -1,4 +1,4 @@
-// Steady state: cross-checks against the time integration and reference cases (spec §6, §7.3, §9 tests 3 and 5).
+// Steady state: cross-checks against the time integration and reference cases (docs/model.md §6, §12.16 checks 3, 5).
 #include "wheelset/analysis/steady_state.hpp"
 
 #include <gtest/gtest.h>
@@ -73,7 +73,7 @@ TEST(SteadyState, CylindricalWheelsInFullYawSlipGiveUnitNormalisedYawMoment) {
 }
 
 TEST(SteadyState, OnThePureRollingLineOfACurveTheLongitudinalCreepVanishes) {
-  // Spec §7.4 / §9 test 5: a coned wheelset rolls without longitudinal creep at y_pr = a r0 kappa / lambda_e
+  // docs/model.md §12.11: a coned wheelset rolls without longitudinal creep at y_pr = a r0 kappa / lambda_e
   // (r_L - r_R = 2 a r0 kappa), where beta_eq ~ 0. The cant-deficiency force is taken by Q.
   const double R = 500, lambda = 0.05;
   ModelConfig c;
@@ -94,8 +94,8 @@ TEST(SteadyState, OnThePureRollingLineOfACurveTheLongitudinalCreepVanishes) {
   EXPECT_LT(off.e.contact[0].xi * off.e.contact[1].xi, 0);
 }
 
-// Two-point contact (tread + flange) on rigid rails, spec §6: the paper's free wheelset (AAR 1:20 on 136RE, 72,280 N
-// at the cg, 30 m/s), y locked at the contact jump, Q_in given, Newton on (beta, M).
+// Two-point contact (tread + flange) on rigid rails, docs/model.md §6 and §12.10: the paper's free wheelset (AAR 1:20
+// on 136RE, 72,280 N at the cg, 30 m/s), y locked at the contact jump, Q_in given, Newton on (beta, M).
 const io::Case& haque() {
   static const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml");
   return c;
@@ -283,9 +283,9 @@ TEST(SteadyStateTwoPoint, ALateralForceOutsideTheTwoPointRangeIsReportedNotSolve
   EXPECT_NEAR(steady_state(m, two_point(0, 0.0, lo)).e.contact[0].N, 0.0, 1e-6 * W);
 }
 
-// Two-point contact on flexible rails (spec §6 table, last row): y is given, u_k = y - y_rk is locked where wheel
-// k's contact is at the jump, the rail equation splits tread and flange and Q is an output. The paper's wheelset
-// at 30 m/s on rails of 200 kg, 2e7 N/m, 2e5 N s/m per rail.
+// Two-point contact on flexible rails (docs/model.md §12.10 table, last row): y is given, u_k = y - y_rk is locked
+// where wheel k's contact is at the jump, the rail equation splits tread and flange and Q is an output. The paper's
+// wheelset at 30 m/s on rails of 200 kg, 2e7 N/m, 2e5 N s/m per rail.
 ModelConfig flexible_config(double stiffness = 2e7) {
   ModelConfig c = haque().model;
   c.speed = 30;

@@ -3,7 +3,7 @@
 // radius falling outwards) on knife-edge rails at y = +-a0, solved EXACTLY in 3-D for any (y, psi): the rail line
 // must touch each cone (min over the line of [distance to the axle - cone radius] = 0). z, phi come from a 2-D
 // Newton solve; their derivatives from central differences of the exact solution. Slow, but independent of the
-// geometry layer: it is the yardstick for the constraint terms of the dynamics (energy conservation, spec §0.4 E1).
+// geometry layer: the yardstick for the constraint terms of the dynamics (energy conservation, docs/model.md §12.4).
 
 #include <cmath>
 

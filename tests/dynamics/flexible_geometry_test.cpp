@@ -1,5 +1,5 @@
-// The constraint of flexible rails built from the rigid constraint of each side (combine_sides, spec §2.3
-// option (b)) against the exact constraint of a cone on two independently displaced knife edges, and on the
+// The constraint of flexible rails built from the rigid constraint of each side (combine_sides, docs/model.md
+// §12.5 option (b)) against the exact constraint of a cone on two independently displaced knife edges, and on the
 // paper's contact table where one wheel's sample crosses the other wheel's contact jump.
 #include <gtest/gtest.h>
 

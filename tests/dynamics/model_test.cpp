@@ -41,7 +41,7 @@ std::vector<solve::Sample> run(const WheelsetModel& m, const solve::InitialState
 }
 
 TEST(ConeReference, ExactConstraintMatchesTheClosedForms) {
-  // spec §2.2 and §0.4 E1, E4: phi' = lambda/(a - lambda r0); z'' = 2 phi' + phi'^2 (r0 + lambda a);
+  // docs/model.md §12.4 (E1, E4): phi' = lambda/(a - lambda r0); z'' = 2 phi' + phi'^2 (r0 + lambda a);
   // z_psipsi = -tan(d0)(a - r0 tan(d0)).
   test::ConeOnKnifeEdges g(lambda, r0, a0);
   ConstraintGeometry c;
@@ -73,7 +73,7 @@ TEST(WheelsetModel, CentredWheelsetStaysPut) {
 
 TEST(WheelsetModel, FrictionlessWheelsetConservesEnergy) {
   // mu = 0, no external forces but the cg load and gravity; a yaw spring suppresses the divergent yaw mode of the
-  // free frictionless wheelset (spec §0.4 E2), and its energy is counted.
+  // free frictionless wheelset (docs/model.md §12.13, E2), and its energy is counted.
   ModelConfig c = table1(30);
   c.contact.mu_tread = c.contact.mu_flange = 0;
   c.suspension.enabled = true;
@@ -118,8 +118,8 @@ double frequency_of(const std::vector<solve::Sample>& out) {
 
 TEST(WheelsetModel, SmallTreadOscillationsHaveTheKlingelFrequency) {
   // Klingel: f = V/(2 pi) sqrt(lambda_e/(a r0)) with the effective conicity lambda_e = lambda a/(a - lambda r0)
-  // (spec §0.4 E5) = 1.9295 Hz at 30 m/s. Klingel ignores inertia, gravitational stiffness and spin creep; the
-  // spec's linearised full model gives 1.90 Hz (1.5% lower). Tolerance: 3%.
+  // (docs/model.md §12.4, E5) = 1.9295 Hz at 30 m/s. Klingel ignores inertia, gravitational stiffness and spin creep;
+  // the reference prototype's linearised full model gives 1.90 Hz (1.5% lower; docs/model.md §12.15). Tolerance: 3%.
   const WheelsetModel m(table1(30), cone());
   const auto out = run(m, {0.0005, 0, 0, 0, 0}, 2.5, 0.002, 1e-8);
   const double lambda_e = lambda * a0 / (a0 - lambda * r0);
@@ -147,8 +147,8 @@ TEST(WheelsetModel, HalvingTheTolerancesChangesTheMotionByLessThanAMicrometre) {
 // the kinetic swing, and checks that the rails moved differently.
 double flexible_energy_drift(std::shared_ptr<const GeometrySource> g) {
   // As above, with each rail a lateral mass-spring (no damping) and the exact constraint of each wheel on its own
-  // rail (spec §2.3 option (b)): the two rails deflect unequally, so this checks the per-side constraint terms and
-  // the rail rows of the normal-force system. Energy includes the rails' kinetic and spring energy.
+  // rail (docs/model.md §12.5 option (b)): the two rails deflect unequally, so this checks the per-side constraint
+  // terms and the rail rows of the normal-force system. Energy includes the rails' kinetic and spring energy.
   ModelConfig c = table1(30);
   c.contact.mu_tread = c.contact.mu_flange = 0;
   c.suspension.enabled = true;
@@ -225,8 +225,8 @@ TEST(WheelsetModel, FlexibleRailsFromTheRigidConstraintNearlyConserveEnergy) {
   // What a contact table gives: the per-side construction from the rigid constraint (combine_sides with the
   // rolling shift). Its gradients are off by up to 2e-4 (tests/dynamics/flexible_geometry_test.cpp), so the
   // normal forces do a little work: measured 2.0e-5 of the kinetic swing (with a fixed contact distance a instead
-  // of each sample's a_i 1.6e-3; without the rolling shift 0.19; option (a) of spec §2.3, both rails displaced
-  // together, 6). Bound: 1e-4.
+  // of each sample's a_i 1.6e-3; without the rolling shift 0.19; option (a) of docs/model.md §12.5, both rails
+  // displaced together, 6). Bound: 1e-4.
   EXPECT_LT(flexible_energy_drift(std::make_shared<RigidOnly>(cone())), 1e-4);
 }
 

@@ -61,7 +61,7 @@ TEST(TwoPointContact, PressedAgainstTheFlangeTheWheelsetRestsOnTreadAndFlange) {
 TEST(TwoPointContact, OnFlexibleRailsTheFlangingRailCarriesItsWheelsLateralForce) {
   // As above on flexible rails: the strike is a plastic impact of wheelset and left rail together (the rail mass
   // in the metric), then two-point contact with u_L locked at the jump while the rail deflects; at rest each rail
-  // spring carries the lateral force of its own wheel, k_r y_r = -sum F_y (spec §5.5).
+  // spring carries the lateral force of its own wheel, k_r y_r = -sum F_y (docs/model.md §12.9).
   const PressedRun run = press_to_the_left_flange(
       {"rails.flexible=true", "rails.mass=200", "rails.stiffness=2e7", "rails.damping=2e5"});
   const io::Case& c = run.c;

@@ -1,5 +1,5 @@
 // Reference problem: a coned wheelset (any taper, with flange) on knife-edge rails, whose rigid contact constraint
-// has closed forms (spec §2.2, §8.1 and the corrections E1, E4, E5 of §0.4).
+// has closed forms (docs/model.md §12.4 and §12.12, with the corrections E1, E4, E5).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -36,7 +36,7 @@ TEST_P(ConeOnKnifeEdges, RollSlopeIsLambdaOverAMinusLambdaR0) {
   const double r0 = r0_eff(r0n, lam);
   const geometry::WheelsetTrack t(cone_on_knife_edges(lam, a, r0n));
   const auto table = geometry::build_contact_table(t, opts());
-  const double phi1 = lam / (a - lam * r0);  // spec §2.2: exact to first order
+  const double phi1 = lam / (a - lam * r0);  // docs/model.md §12.4: exact to first order
   EXPECT_TRUE(near_rel(table.at(0.0).phi_y, phi1, 1e-6));
   // phi(y) = phi' y to first order: at 1 mm the relative second-order error is O(y/a).
   EXPECT_TRUE(near_rel(table.at(1e-3).phi, phi1 * 1e-3, 2e-3));
@@ -49,8 +49,8 @@ TEST_P(ConeOnKnifeEdges, HeightCurvatureMatchesExactSecondOrder) {
   const geometry::WheelsetTrack t(cone_on_knife_edges(lam, a, r0n));
   const auto table = geometry::build_contact_table(t, opts());
   const double phi1 = lam / (a - lam * r0);
-  // Spec §0.4 E4: z''(0) = 2 phi' + phi'^2 (r0 + lambda a) for a cone on knife edges (the 2 lambda / (a - lambda
-  // r0) estimate of §8.1 is O(lambda^2) low).
+  // docs/model.md §12.4, E4: z''(0) = 2 phi' + phi'^2 (r0 + lambda a) for a cone on knife edges (the
+  // 2 lambda / (a - lambda r0) estimate is O(lambda^2) low).
   EXPECT_TRUE(near_rel(table.at(0.0).z_yy, 2 * phi1 + phi1 * phi1 * (r0 + lam * a), 1e-6));
   EXPECT_NEAR(table.at(0.0).z_y, 0.0, 1e-10);
 }
@@ -60,8 +60,8 @@ TEST_P(ConeOnKnifeEdges, RollingRadiusDifferenceIsTwiceTheContactConicityTimesY)
   const double r0 = r0_eff(r0n, lam);
   const geometry::WheelsetTrack t(cone_on_knife_edges(lam, a, r0n));
   const auto table = geometry::build_contact_table(t, opts());
-  // On knife edges the contact point moves on the wheel by y + r0 phi, so dr/dy = lambda a/(a - lambda r0) (spec
-  // §0.4 E5): Delta r = 2 lambda_c y with lambda_c = lambda (1 + r0 phi'), i.e. 2 lambda y to first order in lambda.
+  // On knife edges the contact point moves on the wheel by y + r0 phi, so dr/dy = lambda a/(a - lambda r0)
+  // (docs/model.md §12.4, E5): Delta r = 2 lambda_c y, lambda_c = lambda (1 + r0 phi'); 2 lambda y to first order.
   const double lam_c = lam * a / (a - lam * r0);
   for (double y : {-5e-3, -1e-3, 2e-3, 8e-3}) {
     EXPECT_TRUE(near_rel(table.delta_r(y), 2 * lam_c * y, 1e-6)) << "y = " << y;
@@ -91,7 +91,7 @@ TEST_P(ConeOnKnifeEdges, YawCurvatureOfHeightMatchesClosedForm) {
   const double r0 = r0_eff(r0n, lam);
   const geometry::WheelsetTrack t(cone_on_knife_edges(lam, a, r0n));
   const auto table = geometry::build_contact_table(t, opts());
-  // Spec §0.4 E1: z_psipsi(0) = -tan(delta0) (a - r0 tan(delta0)).
+  // docs/model.md §12.4, E1: z_psipsi(0) = -tan(delta0) (a - r0 tan(delta0)).
   const double expected = -lam * (a - r0 * lam);
   EXPECT_TRUE(near_rel(table.at(0.0).z_psipsi, expected, 1e-4));
   // At finite yaw the table's quadratic form reproduces the exact 3-D constraint to O(psi^4).
@@ -113,7 +113,7 @@ TEST(ConeOnKnifeEdges, ContactLeadMatchesTheExactYawedContact) {
   const double psi = 0.01;
   const auto st = geometry::solve_yawed(t, 0.0, psi);
   ASSERT_TRUE(st.converged);
-  // Spec §1.3: sin(theta) ~ s tan(delta) tan(psi); the exact relation used by contact_lead().
+  // docs/model.md §12.3: sin(theta) ~ s tan(delta) tan(psi); the exact relation used by contact_lead().
   const double d = std::atan(0.05);
   EXPECT_NEAR(std::sin(st.theta[0]), geometry::ContactTable::contact_lead_sin(d, Side::left, psi, st.phi), 1e-9);
   EXPECT_NEAR(std::sin(st.theta[1]), geometry::ContactTable::contact_lead_sin(d, Side::right, psi, st.phi), 1e-9);
@@ -153,7 +153,7 @@ TEST(ConeOnKnifeEdges, FlangeContactLeadsFarAheadAtTheFlangeAngle) {
               std::sin(st.theta[0]), 1e-9);
   const double q_table = geometry::ContactTable::contact_lead(s.wheel[0].contact[0], Side::left, psi, s.phi);
   EXPECT_NEAR(q_exact, q_table, 1e-3 * std::abs(q_exact));
-  EXPECT_GT(q_exact, 0.012);  // spec §1.3: ~12.6 mm at r = 0.46 m, 70 deg, 10 mrad
+  EXPECT_GT(q_exact, 0.012);  // docs/model.md §12.3: ~12.6 mm at r = 0.46 m, 70 deg, 10 mrad
 }
 
 TEST(ConeOnKnifeEdges, SymmetricSetUpGivesEvenHeightAndOddRoll) {

@@ -38,7 +38,7 @@ TEST(ContactTable, InterpolationMatchesDirectSolvesBetweenGridPoints) {
 }
 
 TEST(ContactTable, HeightAndRollDerivativesAgreeWithFiniteDifferencesOfTheConstraint) {
-  // Spec §0.4 E3: check z'' and phi'' (which feed m z'' ydot^2, I_x phi'' ydot^2) against differences of z(y).
+  // docs/model.md §12.4, E3: check z'' and phi'' (feeding m z'' ydot^2, I_x phi'' ydot^2) against differences of z(y).
   const geometry::WheelsetTrack t(s1002_on_uic60());
   const auto& table = s1002_table();
   const double h = 2e-5;

@@ -124,7 +124,7 @@ TEST(Curve, RotationKeepsArcsExact) {
 }
 
 TEST(Readers, ReadsTheSharedDataFilesWithOptions) {
-  // Files without a header are read with options (the ../shared/data conventions); here a temporary copy.
+  // Files without a header (point files from other sources) are read with options; here a temporary file.
   const auto dir = temp_dir("profile_opts");
   const auto path = dir / "rail.txt";
   {

@@ -1,7 +1,7 @@
 // Validation: EN 15302 Annex E benchmark, cases E1-E9 (reference profiles A, B, H, I on rail A; reference
 // rolling-radius differences and equivalent conicities with their tolerance bands, Annex F).
 //
-// Set-up (EN 15302 Annex E as documented in ../shared/data and the criogenox repositories): rail A is given in track
+// Set-up (EN 15302 Annex E as documented in the data headers and the criogenox repositories): rail A is given in track
 // position (inclined, its origin under the taping line of a centred wheelset), so it is placed with its origin at
 // +-750 mm and no further inclination; flange-back spacing 1360 mm; wheel diameters 920 mm (E5-E8: left 918 mm);
 // e = 1500 mm, r0 = 460 mm for the conicity. The reference data use y positive to the RIGHT and dr = r_R - r_L: in

@@ -1,7 +1,7 @@
 #pragma once
 // Linear stability of the wheelset about an equilibrium: numerical linearisation of the full non-linear
 // right-hand side (central differences), eigenvalues (Eigen), modes, and the critical speed where the hunting
-// mode's real part crosses zero (spec §8; docs/model.md §7).
+// mode's real part crosses zero (docs/model.md §7, §12.12-§12.14).
 
 #include <Eigen/Dense>
 #include <complex>
@@ -13,7 +13,7 @@
 
 namespace wheelset::analysis {
 
-/// Which linear analysis (spec §0.4 E9).
+/// Which linear analysis (docs/model.md §12.12, E9).
 enum class LinearMethod {
   classical,  ///< Kalker's linear law with coefficients frozen at the static loads (the "linear critical speed")
   full,       ///< the model as configured (creep law with saturation, load-dependent coefficients)

@@ -1,14 +1,14 @@
 #pragma once
-// Steady state (spec §6): the model with the dynamic terms dropped. For a given lateral displacement y and yaw
-// psi (angle of attack), all velocities zero and a constant curve, it solves for the spin equilibrium beta, the
+// Steady state (docs/model.md §6, §12.10): the model with the dynamic terms dropped. For a given lateral displacement y
+// and yaw psi (angle of attack), all velocities zero and a constant curve, it solves for the spin equilibrium beta, the
 // normal and creep forces, and the lateral force and yaw moment that must be applied to the wheelset (by a
 // suspension) to hold it there. With flexible rails the rail deflections are solved too.
 // Implementation: Newton on (beta, Q, M[, y_rL, y_rR]) so that the spin, lateral and yaw accelerations (and the
 // rail accelerations) of the full model vanish, with Q, M applied as external lateral force and yaw moment.
 //
-// Two-point contact (tread and flange of one wheel k, spec §6 table). Rigid rails: y is locked at that wheel's
-// contact jump, so the lateral equation determines the tread/flange split and Q must be given (Q_in). Newton then
-// runs on (beta, M) so that the spin and yaw accelerations vanish. Flexible rails: y is given, u_k = y - y_rk is
+// Two-point contact (tread and flange of one wheel k, docs/model.md §12.10 table). Rigid rails: y is locked at that
+// wheel's contact jump, so the lateral equation determines the tread/flange split and Q must be given (Q_in). Newton
+// then runs on (beta, M) so that the spin and yaw accelerations vanish. Flexible rails: y is given, u_k = y - y_rk is
 // locked where wheel k's contact is at the jump (which fixes the flanging rail's deflection y_rk), the rail-k
 // equation then splits tread and flange (k_r y_rk = -sum F_y on rail k) and Q is an output: Newton on
 // (beta, Q, M, y_r,other) so that beta', y'' (= y_rk'' by the lock), psi'' and the other rail's acceleration vanish.

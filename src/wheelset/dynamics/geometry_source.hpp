@@ -74,8 +74,8 @@ class GeometrySource {
   virtual ~GeometrySource() = default;
   /// The constraint at lateral displacement y [m] and yaw psi [rad]. Must be cheap and allocation-free.
   virtual void at(double y, double psi, ConstraintGeometry& out) const = 0;
-  /// The constraint for rails displaced independently (flexible rails, spec §2.3 option (b)). The default builds
-  /// it from the rigid constraint (docs/model.md §5.1): wheel i's contact and axle-point height are those of the
+  /// The constraint for rails displaced independently (flexible rails, docs/model.md §12.5 option (b)). The default
+  /// builds it from the rigid constraint (docs/model.md §5.1): wheel i's contact and axle-point height are those of the
   /// rigid constraint at y_i, where y_i is u_i shifted by the difference between the actual roll and the rigid
   /// roll at y_i (rolling moves a contact laterally by r0 phi): y_i + r0 Phi(y_i) = u_i + r0 phi, and z, phi
   /// follow from combine_sides. Exact for u_L = u_R (then y_i = y), derivatives exact by implicit

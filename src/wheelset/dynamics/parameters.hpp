@@ -33,7 +33,7 @@ struct ContactModel {
   bool spin_moment = true;      ///< include the spin moment Mz of each contact in the yaw/roll moments
   bool spin_creep = true;       ///< pass the spin creepage to the creep law (false: spin creepage treated as 0)
   bool frozen_coefficients = false;  ///< creep coefficients and ellipse from the static load W/2 on each wheel
-                                     ///< instead of the instantaneous N (the classical linear analysis, spec §0.4 E9)
+                                     ///< instead of the instantaneous N (the classical analysis, docs/model.md §12.12)
   double normal_tolerance = 1e-9;  ///< normal-force iteration converged when |dN| < tolerance * W [-]
   int max_iterations = 50;      ///< normal-force iteration cap; not converging fails the evaluation
 };
@@ -41,7 +41,7 @@ struct ContactModel {
 /// Switches for terms of the model, for reduced models and cross-checks against linear theory. All on by default.
 struct Terms {
   bool gyroscopic = true;    ///< the gyroscopic moments I_y omega_2 (...) in roll and yaw
-  bool contact_lead = true;  ///< the longitudinal shift of the contact point with yaw (spec §1.3)
+  bool contact_lead = true;  ///< the longitudinal shift of the contact point with yaw (docs/model.md §12.3)
 };
 
 /// How the vertical load enters (docs/model.md "Loads").
@@ -71,7 +71,7 @@ struct Suspension {
   double half_spacing = 1.0;          ///< lateral distance of the longitudinal springs from the centre [m], > 0
 };
 
-/// Each rail: rigid, or an effective lateral mass-spring-damper (spec §5.5).
+/// Each rail: rigid, or an effective lateral mass-spring-damper (docs/model.md §12.9).
 struct Rails {
   bool flexible = false;
   double mass = 0;       ///< effective lateral mass per rail [kg], > 0 when flexible

@@ -1,10 +1,10 @@
 #pragma once
 // ContactTable: the rigid wheel-rail contact constraint of a wheelset on a track as functions of the lateral
-// displacement y (and the yaw angle psi), for the dynamics (spec §2.1, §2.2, §0.4 E1).
+// displacement y (and the yaw angle psi), for the dynamics (docs/model.md §12.4, E1).
 //
-// CONVENTIONS (docs/conventions.md, spec §1). Track frame: y positive to the LEFT, z up. Wheelset lateral
-// displacement y > 0 to the left; roll phi > 0 raises the left wheel; yaw psi counter-clockwise seen from above.
-// Side sign s = +1 left, -1 right. SI units (m, rad). z is the height of the wheelset centre above the plane of
+// CONVENTIONS (docs/conventions.md, docs/model.md §12.1-§12.3). Track frame: y positive to the LEFT, z up. Wheelset
+// lateral displacement y > 0 to the left; roll phi > 0 raises the left wheel; yaw psi counter-clockwise seen from
+// above. Side sign s = +1 left, -1 right. SI units (m, rad). z is the height of the wheelset centre above the plane of
 // the rail tops minus the mean nominal rolling radius r0 (so z(0) ~ 0; only differences matter to the dynamics).
 // Contact angle delta is measured relative to the AXLE (roll is NOT included), delta > 0 when the normal force on
 // the wheel has a lateral component towards the track centre, on either wheel. The angle of the contact normal to
@@ -12,8 +12,8 @@
 //
 // WHAT at(y, psi) GIVES (no allocation, O(log n); about 0.1-0.3 us):
 //   z, dz/dy, d2z/dy2, phi, dphi/dy, d2phi/dy2 at (y, psi), plus the yaw partials z_psi, z_psipsi, z_ypsi (and the
-//   same for phi), so that  dz/dt = z_y ydot + z_psi psidot,
-//   d2z/dt2 = z_y ydd + z_psi psidd + z_yy ydot^2 + 2 z_ypsi ydot psidot + z_psipsi psidot^2   (spec §0.4 E1).
+//   same for phi; docs/model.md §12.4, E1), so that  dz/dt = z_y ydot + z_psi psidot,
+//   d2z/dt2 = z_y ydd + z_psi psidd + z_yy ydot^2 + 2 z_ypsi ydot psidot + z_psipsi psidot^2.
 //   Inside a branch z and phi are C2 in y (quintic Hermite through exact derivatives); at a contact jump (branch
 //   boundary) they are continuous with a corner. at() at exactly a jump returns the branch on the +|y| side (the
 //   flange side for a jump to the flange), with both contacts of that wheel.
@@ -24,8 +24,8 @@
 //   or flange), and the second (two-point) candidate contact with its vertical gap when it is within the table's
 //   secondary window: gap == 0 (<= two_point_tolerance) means two-point contact.
 //
-// YAW (spec §0.4 E1, §1.3). By the mirror symmetry x -> -x of rails that are straight prisms and wheels that are
-// surfaces of revolution, z and phi are EVEN in psi for any profiles: z(y, psi) = z(y) + 1/2 z_psipsi(y) psi^2 +
+// YAW (docs/model.md §12.4 E1, §12.3). By the mirror symmetry x -> -x of rails that are straight prisms and wheels that
+// are surfaces of revolution, z and phi are EVEN in psi for any profiles: z(y, psi) = z(y) + 1/2 z_psipsi(y) psi^2 +
 // O(psi^4). The table stores z_psipsi(y) and phi_psipsi(y) from the EXACT 3-D contact of the yawed wheelset (wheel
 // surface of revolution on prismatic rails, contact point free to lead on the wheel circle), by a Richardson
 // central difference in psi along each contact branch (h = 5 mrad). Checked against the cone closed form
@@ -40,7 +40,7 @@
 //
 // FLEXIBLE RAILS: the table is for rigid rails (u_L = u_R = y). For independent rail displacements use
 // SideTable (side_table.hpp): one wheel on one rail versus the relative displacement u_i = y - y_rail_i, combined by
-// solve_flexible() into z, phi and their partial derivatives (spec §2.3 option b).
+// solve_flexible() into z, phi and their partial derivatives (docs/model.md §12.5 option b).
 //
 // CSV: write_csv()/read_csv(), columns and units in contact_table_csv_columns() and docs/geometry.md.
 
@@ -162,8 +162,8 @@ class ContactTable {
   /// Number of tabulated points (boundary points counted once per branch).
   std::size_t size() const;
 
-  /// Longitudinal lead of a contact point ahead of the wheel-centre plane [m] at yaw psi and roll phi (spec §1.3):
-  /// sin(theta) = [s tan(delta) sin(psi) cos(phi) + cos(theta) sin(psi) sin(phi)] / cos(psi), q = r sin(theta),
+  /// Longitudinal lead of a contact point ahead of the wheel-centre plane [m] at yaw psi and roll phi (docs/model.md
+  /// §12.3): sin(theta) = [s tan(delta) sin(psi) cos(phi) + cos(theta) sin(psi) sin(phi)] / cos(psi), q = r sin(theta),
   /// solved exactly (fixed point, 3 iterations). To first order q = s r tan(delta) tan(psi).
   static double contact_lead(const ContactPoint& c, Side side, double psi, double phi);
   /// sin(theta) of the same relation.

@@ -1,6 +1,6 @@
 #pragma once
-// One wheel on one rail (spec §2.3 option b), for rails that move independently (flexible rails) and for analyses
-// that ignore the roll coupling of the two wheels.
+// One wheel on one rail (docs/model.md §12.5 option b), for rails that move independently (flexible rails) and for
+// analyses that ignore the roll coupling of the two wheels.
 //
 // SideTable of side i: the wheelset at lateral displacement u RELATIVE TO RAIL i (u_i = y - y_rail_i), held at zero
 // roll; h_i(u) is the height of the wheelset centre (above the rail-top plane) at which wheel i touches rail i, with

@@ -1,5 +1,5 @@
 #pragma once
-// A wheelset on a track, as rigid profiles placed in the frames of docs/conventions.md (spec §1):
+// A wheelset on a track, as rigid profiles placed in the frames of docs/conventions.md (docs/model.md §12.1-§12.3):
 //   track frame:    y lateral positive to the LEFT, z up, origin on the centreline in the plane of the rail tops;
 //   wheelset frame: axial coordinate Y along the axle (positive to the left), radius rho measured from the axle.
 // Side sign s = +1 left, -1 right. A profile's local coordinate t points to the field side on both sides

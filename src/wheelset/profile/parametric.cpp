@@ -321,7 +321,7 @@ Profile arema_132re_rail() {
 // ---- S1002 -------------------------------------------------------------------------------------------------------
 
 namespace {
-// Coefficients as printed (F and S in mm); ../shared/data/wheel_S1002_EN13715_formula_mm.txt.
+// Coefficients as printed (F and S in mm); header of data/profiles/wheel_S1002.txt.
 constexpr double AA = 1.364323640, BA = 0.066666667;
 constexpr double BB = 3.358537058e-02, CB = 1.565681624e-03, DB = 2.810427944e-05, EB = 5.844240864e-08,
                  FB = 1.562379023e-08, GB = 5.309217349e-15, HB = 5.957839843e-12, IB = 2.646656573e-13;

@@ -2,12 +2,12 @@
 // Parametric wheel and rail profiles, written as functions of their defining dimensions, in the canonical local
 // frame of profile.hpp (t outward/field side, z up, SI units).
 //
-// Sources of the dimensions (tags as in ../shared/data: [C2] two public sources, [C1] one, [U] uncertain or a
+// Sources of the dimensions (tags: [C2] two public sources, [C1] one, [U] uncertain or a
 // placeholder chosen here; docs/geometry.md lists them all):
 //  * S1002 (EN 13715 / UIC 510-2): the published piecewise definition (sections A..H) credited to H. Netter
-//    (DLR), coefficients as printed in ../shared/data/wheel_S1002_EN13715_formula_mm.txt. Exact.
+//    (DLR), coefficients as printed in the header of data/profiles/wheel_S1002.txt. Exact.
 //  * AAR 1:20 new wheel: taper 1:20 [C2], flange angle 70 deg [C1], throat radius 0.75 in [C1] (TTCI 2018, see
-//    aar_wheel_contours.txt); flange height 1 in [U], flange thickness 1-5/16 in at 3/8 in from the tread [U value,
+//    docs/geometry.md §2); flange height 1 in [U], flange thickness 1-5/16 in at 3/8 in from the tread [U value,
 //    C2 gauge point], tip radius, back-corner radius, back-to-taping-line distance 2-3/4 in and rim width 5-3/4 in
 //    [U]. NO public coordinate table exists: this contour is a reconstruction, not the AAR drawing.
 //  * AREMA 136RE / 132RE rail heads: head width 2-15/16 in (136RE) [C2], 3 in (132RE) [C1]; crown 10 in,

@@ -2,7 +2,7 @@
 // Track alignment along the distance travelled s: tangent, transitions (linear ramps of curvature and cant) and
 // constant curves, all RIGHT-HAND curves (centre of curvature on the right, -y side; docs/conventions.md).
 // Curvature kappa = 1/R >= 0; superelevation angle phi_se >= 0 raises the left (outer) rail.
-// Spec model.md §1.1: the track frame's angular velocity, origin acceleration and gravity follow from kappa(s),
+// docs/model.md §12.1: the track frame's angular velocity, origin acceleration and gravity follow from kappa(s),
 // phi_se(s) and their s-derivatives, which this class supplies.
 
 #include <string>
