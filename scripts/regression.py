@@ -19,7 +19,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from wheelset_csv import read_csv  # noqa: E402
+from wheelset_py.tables import read_csv  # noqa: E402
 
 BLESSED = os.path.join(ROOT, "tests", "regression", "blessed")
 CG = "cases/haque1996/cg_load.toml"
@@ -65,7 +65,8 @@ def outputs(exe):
             d = os.path.join(tmp, name)
             tool(exe, ["run", case, "--out", d] + sets)
             s = json.load(open(os.path.join(d, "summary.json")))
-            ts, _ = read_csv(os.path.join(d, "timeseries.csv"))
+            cols, _ = read_csv(os.path.join(d, "timeseries.csv"))
+            ts = {c: cols[c].tolist() for c in ["t"] + list(SERIES)}  # plain floats for the JSON
             keep = [i for i, t in enumerate(ts["t"]) if abs(t / SERIES_STEP - round(t / SERIES_STEP)) < 1e-6]
             out[name] = {
                 "termination": s["termination"], "termination_time": s["termination_time"],

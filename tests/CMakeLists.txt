@@ -36,7 +36,7 @@ gtest_discover_tests(wheelset_validation_tests PROPERTIES LABELS validation DISC
 
 # The main job at reduced length: every artefact exists and the report's numbers equal the JSON outputs (issue 6).
 add_test(NAME study_quick_artefacts
-  COMMAND sh -c "/usr/bin/python3 '${PROJECT_SOURCE_DIR}/scripts/study.py' --quick --out '${CMAKE_CURRENT_BINARY_DIR}/study_quick' --exe '$<TARGET_FILE:wheelset_cli>' && /usr/bin/python3 '${PROJECT_SOURCE_DIR}/scripts/check_study.py' '${CMAKE_CURRENT_BINARY_DIR}/study_quick'")
+  COMMAND env "WHEELSET_EXE=$<TARGET_FILE:wheelset_cli>" "PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts" /usr/bin/python3 -m pytest -q -p no:cacheprovider "${PROJECT_SOURCE_DIR}/scripts/wheelset_py")
 set_tests_properties(study_quick_artefacts PROPERTIES LABELS study TIMEOUT 300)
 
 # The regression tier (label "regression"): the paper's cases and the examples against blessed outputs

@@ -1,0 +1,226 @@
+"""The study's report: report.md (Markdown), a self-contained report.html (python3-markdown, the PNG figures
+embedded as base64 data URIs) and report.json (every number the report is built from). The rows of its tables
+are built by functions that the check (wheelset_py.check) uses again on the JSON outputs."""
+import base64
+import json
+import os
+
+import markdown
+from markdown.extensions import Extension
+from markdown.treeprocessors import Treeprocessor
+
+from .words import MOTION, TERMINATION
+
+TITLE = "# wheelset: the studies of Haque, McGirt & Nagurka (1996)"
+DEGREES_PER_RADIAN = 57.29577951308232
+
+
+def headline(r):
+    """The answer in one sentence, built from the runs: does the paper's wheelset derail, against the paper."""
+    runs = [(v, r[f"run_{v}"]) for v in (30, 35, 110)]
+    derailed = [f"{v} m/s ({TERMINATION[j['termination']]} at {j['termination_time']:.2f} s)" for v, j in runs
+                if j["termination"] in ("wheel_lift", "wheel_climb")]
+    lv = max(max(j["max_LV"].values()) for _, j in runs)
+    if derailed:
+        ours = "the wheelset derails at " + ", ".join(derailed)
+    else:
+        ours = (f"no run derails: at 30 and 35 m/s (cg load) and at 110 m/s (wheel loads) the wheelset strikes its "
+                f"flanges in a limit cycle to the end of the run, with L/V at most {lv:.2f}")
+    ni = [(v, r[f"no_impulse_{v}"]) for v in (30, 35, 110)]
+    ni_text = ", ".join(f"{v} m/s: {TERMINATION[j['termination']]} at {j['termination_time']:.2f} s" for v, j in ni)
+    return (f"**Derailment.** With the flange strike as a plastic impact into tread + flange contact, {ours}; the paper "
+            f"reports wheel lift for the cg-loaded wheelset at higher speed and wheel climb at 110 m/s. Crossing the "
+            f"strike without impulse, as the paper appears to have done (energy is created, not physics), gives "
+            f"{ni_text}.")
+
+
+def table_row(e, linear_frequency):
+    """One row of the motion table from an entry of limit_cycles.json and the linear hunting frequency at its speed
+    (None: none)."""
+    amp = f"{1e3 * e['amplitude']:.3f}"
+    if e["outcome"] == "irregular":
+        amp = f"{1e3 * e['amplitude_min']:.3f} to {1e3 * e['amplitude_max']:.3f}"
+    lin = "" if linear_frequency is None else f"{linear_frequency:.3f}"
+    return (f"| {e['speed']:g} | {1e3 * e['initial_y']:g} | {MOTION[e['outcome']]} | {amp} | {e['frequency']:.3f} | "
+            f"{lin} | {e['flange_strikes']} | {e['time']:.1f} |")
+
+
+def run_row(v, j):
+    """The leading cells of a row of the runs table (outcome, time, max |y|) from the run's summary.json; the
+    check compares them."""
+    return f"| {v} m/s | {TERMINATION[j['termination']]} | {j['termination_time']:.4f} | {1e3 * j['max_abs_y']:.3f} |"
+
+
+def no_impulse_row(v, j):
+    """A row of the table of the runs without impulse at the flange strike, from the run's summary.json."""
+    return (f"| {v} m/s | {TERMINATION[j['termination']]} | {j['termination_time']:.4f} | {0.0 - j['impact_energy']:.1f} | "
+            f"{j['max_LV']['left']:.3f} | {j['max_LV']['right']:.3f} |")
+
+
+def linear_frequencies(r):
+    """{speed: linear hunting frequency} at the speeds of the motion table."""
+    return {h["speed"]: h["frequency"] for h in r["linear_at_table_speeds"]["hunting"]}
+
+
+def _introduction(r, quick):
+    lines = [TITLE, ""]
+    if quick:
+        lines += ["**Quick run (shortened simulations): numbers are not converged results.**", ""]
+    return lines + [
+        "Free wheelset of the paper's Table 1 (1751 kg, spin inertia 200 kg m², yaw inertia 761 kg m², r0 0.42 m, "
+        "μ 0.375, flange clearance 0.008 m), AAR 1:20 wheel on 136RE rail (parametric reconstructions), rigid "
+        "tangent track; case files in `cases/haque1996/`.", "", headline(r), ""]
+
+
+def _predictions(r):
+    lines = ["## Predictions in one sentence each", ""]
+    st, g = r["stability"], r["geometry"]
+    crit = st["critical_speed"]
+    h30 = r["stability_30"]["hunting"][0] if r["stability_30"]["hunting"] else None
+    conicity = [c["en15302"] for c in g["equivalent_conicity"] if c["en15302"] is not None]
+    lines.append(f"- **Linear critical speed** ({st['method']} analysis): "
+                 + (f"{crit:.3f} m/s, hunting frequency there {st['critical_frequency']:.3f} Hz." if crit is not None
+                    else f"none found: {st['message']}.")
+                 + " A free wheelset has nothing that holds it in yaw: no suspension stiffness, only the gravitational "
+                   "stiffness and the creep forces. The creep forces damp the kinematic oscillation less as the speed "
+                   "rises (as 1/V) while the inertia forces grow, so it hunts from a walking pace on; a vehicle owes its "
+                   "critical speed to the yaw stiffness of its primary suspension.")
+    if conicity:
+        lines.append(f"- **Equivalent conicity** (EN 15302, amplitudes 1–7 mm): {min(conicity):.4f} to "
+                     f"{max(conicity):.4f}: the 1:20 tread is a cone up to the flange root.")
+    if h30:
+        lines.append(f"- **Hunting at 30 m/s** (linear): {h30['frequency']:.3f} Hz, real part {h30['real']:.3f} 1/s.")
+    lc = [e for e in r["limit_cycles"] if e["outcome"] == "limit_cycle"]
+    if lc:
+        amps = sorted({round(1e3 * e["amplitude"], 3) for e in lc})
+        lines.append(f"- **Amplitude of the flange-to-flange motion**: {', '.join(f'{a:g}' for a in amps)} mm, the flange "
+                     f"clearance ({1e3 * g['flange_clearance_target']:g} mm): the flanges, not the creep forces, bound "
+                     f"the hunting of a free wheelset.")
+    bif = r["bifurcation"]
+    low = bif["lowest_sustained_speed"]
+    tried = min(e["speed"] for e in bif["down"]) if bif["down"] else None
+    if low is not None:
+        below = "" if crit is None or low >= crit else f", below the linear critical speed {crit:.2f} m/s"
+        lines.append(f"- **Non-linear critical speed**: following the motion down in speed from 30 m/s, it is sustained "
+                     f"down to {low:g} m/s{below}" + (" (the lowest speed tried)" if low == tried else "") + ".")
+    lines.append("- **Motion at each speed**: see the table; " + "; ".join(
+        f"{e['speed']:g} m/s from {1e3 * e['initial_y']:g} mm: {MOTION[e['outcome']]}" for e in r["limit_cycles"]) + ".")
+    for v in (30, 35, 110):
+        j = r[f"run_{v}"]
+        lines.append(f"- **Run at {v} m/s**: {TERMINATION[j['termination']]} (t = {j['termination_time']:.3f} s); max |y| = "
+                     f"{1e3 * j['max_abs_y']:.2f} mm, max L/V left/right = {j['max_LV']['left']:.3f}/{j['max_LV']['right']:.3f}.")
+    lines.append(f"- **Contact geometry**: flange-back spacing {1e3 * g['flange_back_spacing']:.2f} mm for the 8 mm "
+                 f"clearance; flange contact at ±{1e3 * g['flange_contact_y']['left']:.3f} mm; maximum flange angle "
+                 f"{g['max_contact_angle']['left'] * DEGREES_PER_RADIAN:.2f}°.")
+    return lines
+
+
+def _motion_table(r):
+    linear = linear_frequencies(r)
+    lines = ["", "## What the motion does (runs of a fixed distance from several initial offsets)", "",
+             "Classification (docs/model.md §8): a *limit cycle* repeats its amplitude, period and offset 4 times "
+             "within 0.2 %; *decays* needs the amplitude to fall in each of 4 cycles to below 10 µm; *still growing* "
+             "is a run that ends with the amplitude rising in each of its last 4 cycles; *irregular*, 8 cycles after "
+             "the first second that neither repeat nor rise or fall steadily and turn back and forth; otherwise *not settled*.", "",
+             "| speed [m/s] | initial y [mm] | motion | amplitude [mm] | frequency [Hz] | linear frequency [Hz] | "
+             "flange strikes | decided at [s] |", "|---|---|---|---|---|---|---|---|"]
+    return lines + [table_row(e, linear.get(e["speed"])) for e in r["limit_cycles"]]
+
+
+def _runs_table(r):
+    lines = ["", "## Runs", "", "| run | outcome | time [s] | max abs y [mm] | max L/V left | max L/V right | steps | RHS evaluations | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for v in (30, 35, 110):
+        j = r[f"run_{v}"]
+        lines.append(f"{run_row(v, j)} {j['max_LV']['left']:.3f} | {j['max_LV']['right']:.3f} | {j['counts']['steps']} | "
+                     f"{j['counts']['rhs_evaluations']} | {j['wall_time']:.3f} |")
+    return lines
+
+
+def _derailment(r):
+    lines = ["", "## The paper's derailment predictions and the flange strike", "",
+             "The paper reports wheel lift for the cg-loaded wheelset at higher speed and wheel climb for the wheel-loaded "
+             "one at 110 m/s; the runs above, with the flange strike a plastic impact into tread + flange contact, reach "
+             "their end as limit cycles. A model with vertical "
+             "and roll from the contact constraints and no impact law, as the paper's appears to be, crosses the kink of "
+             "z(y), φ(y) at the tread-to-flange jump with y' and ψ' unchanged: the constraint velocities jump and kinetic "
+             "energy is created. With that treatment (one contact per wheel, the strike crossed without impulse; a "
+             "reading of the paper's method, not physics) the flange contact would have to pull right after the "
+             "crossing, so the wheel lifts at the first strike:", "",
+             "| run | outcome | time [s] | energy gained at strikes [J] | max L/V left | max L/V right |", "|---|---|---|---|---|---|"]
+    return lines + [no_impulse_row(v, r[f"no_impulse_{v}"]) for v in (30, 35, 110)]
+
+
+def _figures(figures):
+    lines = ["", "## Figures", ""]
+    for stem, cap in figures:
+        lines += [f"![{cap}]({stem}.png)", "", f"*{cap}* (data: CSV files in this folder)", ""]
+    return lines
+
+
+def _times_and_versions(r, times, versions):
+    lines = ["## Run times", "", "| step | wall time [s] |", "|---|---|"]
+    lines += [f"| {k} | {v:.2f} |" for k, v in times.items()]
+    lines += [f"| **total** | {r['total_time']:.2f} |", "", "## Versions", "", "| component | version |", "|---|---|"]
+    lines += [f"| {k} | {v} |" for k, v in versions.items()]
+    return lines + ["", "Parameters: `cases/haque1996/cg_load.toml` and `wheel_load.toml`; model: `docs/model.md`.", ""]
+
+
+def markdown_text(r, figures, times, versions, quick):
+    """report.md from the results r (what report.json holds), the figures [(file stem, caption)], the wall time of
+    each step {step: s} and the versions {component: version}."""
+    lines = (_introduction(r, quick) + _predictions(r) + _motion_table(r) + _runs_table(r) + _derailment(r)
+             + _figures(figures) + _times_and_versions(r, times, versions))
+    return "\n".join(lines)
+
+
+class _EmbedImages(Treeprocessor):
+    """Replaces each image's file name by a data URI of the file (relative to `folder`) and a paragraph that holds
+    only an image by a <figure>."""
+
+    def __init__(self, md, folder):
+        super().__init__(md)
+        self.folder = folder
+
+    def run(self, root):
+        for img in root.iter("img"):
+            src = img.get("src", "")
+            if src.startswith("data:"):
+                continue
+            with open(os.path.join(self.folder, src), "rb") as f:
+                data = base64.b64encode(f.read()).decode()
+            img.set("src", f"data:image/{os.path.splitext(src)[1][1:].lower()};base64,{data}")
+            img.set("style", "max-width:100%")
+        for p in root.iter("p"):
+            if len(p) == 1 and p[0].tag == "img" and not (p.text or "").strip() and not (p[0].tail or "").strip():
+                p.tag = "figure"
+
+
+class _EmbedImagesExtension(Extension):
+    def __init__(self, folder):
+        super().__init__()
+        self.folder = folder
+
+    def extendMarkdown(self, md):
+        md.treeprocessors.register(_EmbedImages(md, self.folder), "wheelset_embed_images", 5)
+
+
+STYLE = ("body{font-family:sans-serif;max-width:60em;margin:auto}td,th{border:1px solid #ccc;padding:2px 6px}"
+         "table{border-collapse:collapse}")
+
+
+def html_text(md, folder):
+    """A self-contained HTML page of the Markdown `md` (tables; the images, files in `folder`, embedded)."""
+    body = markdown.markdown(md, extensions=["tables", _EmbedImagesExtension(folder)], output_format="html")
+    return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>wheelset report</title><style>" + STYLE
+            + "</style></head><body>\n" + body + "\n</body></html>\n")
+
+
+def write(folder, md, r):
+    """Writes report.md, report.json (r) and report.html in `folder`."""
+    with open(os.path.join(folder, "report.md"), "w") as f:
+        f.write(md)
+    with open(os.path.join(folder, "report.json"), "w") as f:
+        json.dump(r, f, indent=1)
+    with open(os.path.join(folder, "report.html"), "w") as f:
+        f.write(html_text(md, folder))
