@@ -280,7 +280,7 @@ int run(GeometryOptions o) {
   j["files"] = {(dir / "contact_table.csv").string(), (dir / "conicity.csv").string(), (dir / "profiles.csv").string(),
                 (dir / "summary.json").string()};
   core::write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
-  if (o.plot) run_script("plot_geometry.py", dir);
+  if (o.plot) run_script("plot_geometry", dir);
   if (o.json) {
     fmt::print("{}\n", j.dump());
   } else {
@@ -350,7 +350,7 @@ void register_geometry(CLI::App& app) {
   c->add_option("--e", o->e, "distance between the contact points for the conicity [m] (default 1.5)");
   c->add_option("--out", o->out, "output directory (default results/geometry)");
   c->add_flag("--json", o->json, "print the summary as one JSON object (SI units)");
-  c->add_flag("--plot", o->plot, "also draw the figures (PNG) with scripts/plot_geometry.py");
+  c->add_flag("--plot", o->plot, "also draw the figures (PNG) with the Python module wheelset_py.plot_geometry");
   c->callback([o] { run(*o); });
 }
 

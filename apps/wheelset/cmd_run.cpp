@@ -39,7 +39,7 @@ int run(const RunOptions& o) {
   const std::filesystem::path dir(o.out);
   core::write_file_atomic(dir / "timeseries.csv", csv);
   core::write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
-  if (o.plot) run_script("plot_run.py", dir);
+  if (o.plot) run_script("plot_run", dir);
   if (o.json) {
     fmt::print("{}\n", summary.dump());
   } else {
@@ -62,7 +62,7 @@ void register_run(CLI::App& app, int& exit_code) {
   c->add_option("--out", o->out, "output directory (timeseries.csv, summary.json)")->required();
   c->add_option("--set", o->set, "override a case-file key: --set simulation.speed=35 (repeatable)");
   c->add_flag("--json", o->json, "print the summary as one JSON object");
-  c->add_flag("--plot", o->plot, "also draw the figures (PNG) with scripts/plot_run.py");
+  c->add_flag("--plot", o->plot, "also draw the figures (PNG) with the Python module wheelset_py.plot_run");
   c->callback([o, &exit_code] { exit_code = run(*o); });
 }
 

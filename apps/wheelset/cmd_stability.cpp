@@ -56,7 +56,7 @@ void run(const StabilityOptions& o) {
   if (!o.out.empty()) {
     core::write_file_atomic(std::filesystem::path(o.out) / "eigenvalues.csv", csv);
     core::write_file_atomic(std::filesystem::path(o.out) / "stability.json", j.dump(2) + "\n");
-    if (o.plot) run_script("plot_stability.py", o.out);
+    if (o.plot) run_script("plot_stability", o.out);
   }
   if (o.json) {
     fmt::print("{}\n", j.dump());

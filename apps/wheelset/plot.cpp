@@ -30,9 +30,6 @@ std::filesystem::path scripts_dir() {
   return WHEELSET_SOURCE_DIR "/scripts";
 }
 
-/// The package's module for a script name of the callers ("plot_run.py" -> "plot_run").
-std::string module_of(const std::string& script) { return std::filesystem::path(script).stem().string(); }
-
 /// This process's environment with PYTHONPATH set to `dir` (before any PYTHONPATH already set).
 std::vector<std::string> child_environment(const std::filesystem::path& dir) {
   std::vector<std::string> env;
@@ -58,9 +55,8 @@ std::vector<char*> pointers(std::vector<std::string>& strings) {
 }
 }  // namespace
 
-void run_script(const std::string& name, const std::filesystem::path& dir) {
+void run_script(const std::string& module, const std::filesystem::path& dir) {
   const auto scripts = scripts_dir();
-  const std::string module = module_of(name);
   const auto source = scripts / std::string(kPackage) / (module + ".py");
   if (!std::filesystem::exists(source)) {
     fmt::print(stderr, "wheelset: warning: {} not found; no figures drawn\n", source.string());
