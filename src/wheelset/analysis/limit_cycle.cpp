@@ -66,10 +66,8 @@ bool CycleDetector::add(double t, double y, double yd) {
     if (n_ == 1) {
       seek_max_ = yd >= 0;
       cand_ = y;
-      cand_t_ = t;
     } else if (seek_max_ ? y > cand_ : y < cand_) {
       cand_ = y;
-      cand_t_ = t;
     }
     t0_ = t, y0_ = y, d0_ = yd;
     return false;
@@ -77,24 +75,22 @@ bool CycleDetector::add(double t, double y, double yd) {
   const double h = t - t0_;
   const Hermite c{y0_, y, h * d0_, h * yd};
   // The extreme value of this interval on the current swing: its end, or a turning point inside it.
-  double ext = y, ext_t = t;
+  double ext = y;
   if (seek_max_ ? (d0_ > 0 && yd <= 0) : (d0_ < 0 && yd >= 0)) {
-    const double s = bisect([&](double u) { return c.slope(u); });
-    const double v = c.value(s);
-    if (seek_max_ ? v > ext : v < ext) ext = v, ext_t = t0_ + s * h;
+    const double v = c.value(bisect([&](double u) { return c.slope(u); }));
+    if (seek_max_ ? v > ext : v < ext) ext = v;
   }
-  if (seek_max_ ? ext > cand_ : ext < cand_) cand_ = ext, cand_t_ = ext_t;
+  if (seek_max_ ? ext > cand_ : ext < cand_) cand_ = ext;
   // A swing ends when the motion has turned back by the hysteresis.
   if (seek_max_ && y < cand_ - opt_.hysteresis) {
     last_max_ = cand_;
     have_max_ = true;
     seek_max_ = false;
-    cand_ = y, cand_t_ = t;
+    cand_ = y;
   } else if (!seek_max_ && y > cand_ + opt_.hysteresis) {
     last_min_ = cand_;
-    have_min_ = true;
     seek_max_ = true;
-    cand_ = y, cand_t_ = t;
+    cand_ = y;
     if (have_max_) {
       midline_ = 0.5 * (last_max_ + last_min_);
       armed_ = true;

@@ -1,11 +1,11 @@
 #pragma once
-// What the lateral motion does (docs/model.md §11): run the non-linear model from an initial state and classify
+// What the lateral motion does (docs/model.md §8): run the non-linear model from an initial state and classify
 // the motion from its successive cycles: a limit cycle (amplitude, period and offset repeat over several cycles,
 // possibly after 2 or 3 cycles: period doubling), decay (the amplitude has fallen below a threshold and kept
 // falling), growth, irregular (bounded, not repeating), a derailment outcome from the run's events, or not settled.
 // A run stops early only once its class is certain (limit cycle or decay), through the simulator's monitor.
 
-#include <memory>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -69,8 +69,8 @@ class CycleDetector {
   int n_ = 0;
   double t0_ = 0, y0_ = 0, d0_ = 0;  // the previous point
   bool seek_max_ = true;             // direction of the current swing
-  double cand_ = 0, cand_t_ = 0;     // extreme value of the current swing so far
-  bool have_max_ = false, have_min_ = false;
+  double cand_ = 0;                  // extreme value of the current swing so far
+  bool have_max_ = false;
   double last_max_ = 0, last_min_ = 0;
   bool armed_ = false;               // a minimum is confirmed: waiting for the upward midline crossing
   double midline_ = 0, last_cross_ = -1;
@@ -91,7 +91,7 @@ struct LimitCycleResult {
   std::string message;     ///< the simulation's own end (termination message)
   std::vector<Cycle> cycles;
   /// The state at the last upward midline crossing (on the tread, single contact): a start for the next speed of
-  /// a continuation. Empty if the motion never crossed.
+  /// a continuation; has_section is false if the motion never crossed.
   solve::InitialState section;
   bool has_section = false;
 };
