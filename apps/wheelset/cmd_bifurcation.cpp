@@ -2,7 +2,6 @@
 // the previous one's state on its section; the lowest speed with sustained motion is the non-linear critical speed.
 #include <fmt/format.h>
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -31,8 +30,7 @@ void run(const BifurcationCliOptions& o) {
   for (double v : down) require_positive(v, "--down value", "m/s");
   for (double v : up) require_positive(v, "--up value", "m/s");
   require_finite(o.initial_y, "--initial-y", "m");
-  if (o.distance < 0 || !std::isfinite(o.distance))
-    throw InputError(fmt::format("--distance must be a positive distance in m, got {}", o.distance));
+  require_non_negative(o.distance, "--distance", "m");
   solve::InitialState s0 = c.initial;
   s0.y = o.initial_y;
   auto model_at = [&](double v) {

@@ -38,8 +38,7 @@ void run(const LimitCycleCliOptions& o) {
   const std::vector<double> speeds = parse_values(o.speeds, "--speeds");
   const std::vector<double> y0s = parse_values(o.initial_y, "--initial-y");
   for (double v : speeds) require_positive(v, "--speeds value", "m/s");
-  if (o.distance < 0 || !std::isfinite(o.distance))
-    throw InputError(fmt::format("--distance must be a positive distance in m, got {}", o.distance));
+  require_non_negative(o.distance, "--distance", "m");
   struct Job {
     double speed, y0;
     analysis::LimitCycleResult result;

@@ -19,13 +19,6 @@ SimulationResult run(const std::string& file, std::vector<std::string> set, std:
   return simulate(m, c.initial, c.simulation, [&](const Sample& s) { if (samples) samples->push_back(s); }, monitor);
 }
 
-double wheel_N(const dynamics::Evaluation& e, int w) {
-  double N = 0;
-  for (int c = 0; c < e.contacts; ++c)
-    if (e.contact[c].wheel == w) N += e.contact[c].N;
-  return N;
-}
-
 // The extrema come from every accepted step (its end and midpoint) and every event, so a coarse output interval
 // does not lose them. The runs differ only through the output evaluations' effect on the normal-force iteration's
 // starting guesses, i.e. within the integration tolerance: measured 2e-6 (L/V), 1e-9 (y), 2e-7 (N) relative.
@@ -76,8 +69,8 @@ TEST(WheelLift, ANormalForceNegativeAfterAContactJumpIsAWheelLiftAtTheJump) {
   // negative wheel load.
   ASSERT_GE(samples.size(), 2u);
   for (std::size_t i = 0; i + 1 < samples.size(); ++i)
-    for (int w = 0; w < 2; ++w) EXPECT_GE(wheel_N(samples[i].e, w), 0.0) << "t = " << samples[i].t;
-  EXPECT_LT(std::min(wheel_N(samples.back().e, 0), wheel_N(samples.back().e, 1)), 0.0);
+    for (int w = 0; w < 2; ++w) EXPECT_GE(dynamics::wheel_normal_force(samples[i].e, w), 0.0) << "t = " << samples[i].t;
+  EXPECT_LT(std::min(dynamics::wheel_normal_force(samples.back().e, 0), dynamics::wheel_normal_force(samples.back().e, 1)), 0.0);
 }
 
 TEST(Monitor, AMonitorStopsARunWithItsReasonAndKeepsTheSamples) {

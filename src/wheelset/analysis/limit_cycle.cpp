@@ -168,18 +168,24 @@ void CycleDetector::check() {
     }
   }
   // Decay: the amplitude fell in each of the last `repeats` cycles and is now below the threshold.
-  const auto n = static_cast<int>(cycles_.size());
-  if (n < opt_.repeats + 1 || cycles_.back().t < opt_.min_time) return;
   const Cycle& last = cycles_.back();
-  if (last.amplitude >= opt_.decay_amplitude) return;
-  for (int k = n - opt_.repeats; k < n; ++k)
-    if (cycles_[static_cast<std::size_t>(k)].amplitude >= cycles_[static_cast<std::size_t>(k - 1)].amplitude) return;
+  if (last.t < opt_.min_time || last.amplitude >= opt_.decay_amplitude || !monotone(-1)) return;
   verdict_.outcome = CycleOutcome::decay;
   verdict_.amplitude = last.amplitude;
   verdict_.frequency = 1.0 / last.period;
   verdict_.message = fmt::format("the amplitude fell in each of the last {} cycles to {:.3g} m, below {:g} m",
                                  opt_.repeats, last.amplitude, opt_.decay_amplitude);
   decided_ = true;
+}
+
+// Whether the amplitude rose (sign +1) or fell (-1) in each of the last `repeats` cycles.
+bool CycleDetector::monotone(int sign) const {
+  const auto n = static_cast<int>(cycles_.size());
+  if (n < opt_.repeats + 1) return false;
+  for (int k = n - opt_.repeats; k < n; ++k)
+    if (sign * (cycles_[static_cast<std::size_t>(k)].amplitude - cycles_[static_cast<std::size_t>(k - 1)].amplitude) <= 0)
+      return false;
+  return true;
 }
 
 // How often the amplitude or the period of the last irregular_cycles cycles turns from rising to falling or back
@@ -228,14 +234,6 @@ CycleVerdict CycleDetector::verdict() const {
     v.amplitude_max = std::max(v.amplitude_max, c->amplitude);
   }
   if (late.empty()) v.amplitude_min = v.amplitude_max = last.amplitude;
-  const auto n = static_cast<int>(cycles_.size());
-  auto monotone = [&](int sign) {  // the amplitude rose (+1) or fell (-1) in each of the last `repeats` cycles
-    if (n < opt_.repeats + 1) return false;
-    for (int k = n - opt_.repeats; k < n; ++k)
-      if (sign * (cycles_[static_cast<std::size_t>(k)].amplitude - cycles_[static_cast<std::size_t>(k - 1)].amplitude) <= 0)
-        return false;
-    return true;
-  };
   if (monotone(+1)) {
     v.outcome = CycleOutcome::growth;
     v.message = fmt::format("the amplitude rose in each of the last {} cycles, to {:.4g} m", opt_.repeats, last.amplitude);

@@ -64,6 +64,7 @@ class CycleDetector {
  private:
   void check();
   CycleVerdict repeating(int p) const;
+  bool monotone(int sign) const;
   int turns() const;
   LimitCycleOptions opt_;
   int n_ = 0;

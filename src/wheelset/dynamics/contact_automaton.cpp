@@ -85,8 +85,7 @@ bool ContactAutomaton::at_jump(const Evaluation& e) const {
 // Places wheel k's contact exactly at (or just beside) its jump at y_jump: side +1 the flange side (larger s y),
 // -1 the tread side, 0 on it.
 void ContactAutomaton::place_at(std::vector<double>& x, int k, double y_jump, double side) const {
-  const double s = k == 0 ? 1.0 : -1.0;
-  const double target = y_jump + side * s * 1e-9;
+  const double target = y_jump + side * core::side_sign(core::side_of(k)) * 1e-9;
   for (int it = 0; it < 20; ++it) {
     const double miss = target - model_.contact_position(k, x.data());
     x[kY] += miss;
@@ -96,9 +95,8 @@ void ContactAutomaton::place_at(std::vector<double>& x, int k, double y_jump, do
 
 // Wheel k moving outwards relative to its rail (towards its flange).
 bool ContactAutomaton::outward(const std::vector<double>& x, int k) const {
-  const double s = k == 0 ? 1.0 : -1.0;
   const double yrd = model_.config().rails.flexible ? x[k == 0 ? kRailLd : kRailRd] : 0.0;
-  return s * (x[kYd] - yrd) > 0;
+  return core::side_sign(core::side_of(k)) * (x[kYd] - yrd) > 0;
 }
 
 // Crossing a jump without impulse: the contact moves to the side it is heading for, the velocities stay; the
