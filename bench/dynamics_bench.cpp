@@ -67,8 +67,9 @@ BENCHMARK(BM_SteadyState)->Unit(benchmark::kMicrosecond);
 
 void BM_CriticalSpeedSearch(benchmark::State& state) {
   const io::Case& c = paper_case();
-  const analysis::ModelFactory f{analysis::linear_config(c.model, analysis::LinearMethod::classical), c.geometry, c.track};
-  for (auto _ : state) benchmark::DoNotOptimize(analysis::critical_speed(f, 0.2, 40, 40));
+  const dynamics::WheelsetModel m(analysis::linear_config(c.model, analysis::LinearMethod::classical), c.geometry,
+                                  c.track);
+  for (auto _ : state) benchmark::DoNotOptimize(analysis::critical_speed(m, 0.2, 40, 40));
 }
 BENCHMARK(BM_CriticalSpeedSearch)->Unit(benchmark::kMillisecond)->Iterations(3);
 

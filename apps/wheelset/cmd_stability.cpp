@@ -24,13 +24,13 @@ void run(const StabilityOptions& o) {
   const std::vector<double> speeds = parse_values(o.speeds, "--speeds");
   for (double v : speeds) require_positive(v, "--speeds value", "m/s");
   const analysis::LinearMethod method = analysis::linear_method_from_name(o.method);
-  analysis::ModelFactory f{analysis::linear_config(c.model, method), c.geometry, c.track};
+  const dynamics::WheelsetModel model(analysis::linear_config(c.model, method), c.geometry, c.track);
 
   std::string csv = fmt::format("# wheelset stability of {} ({} linear analysis)\n", o.case_file, o.method);
   csv += "speed [m/s],mode [-],real [1/s],imag [1/s],frequency [Hz],damping_ratio [-],hunting [-]\n";
   nlohmann::json hunting = nlohmann::json::array(), failed = nlohmann::json::array();
   for (double v : speeds) {
-    const analysis::StabilityPoint p = analysis::stability_at(f, v);
+    const analysis::StabilityPoint p = analysis::stability_at(model, v);
     if (!p.ok) {  // that speed's outcome; the other speeds are kept
       failed.push_back({{"speed", v}, {"message", p.message}});
       continue;
@@ -46,11 +46,12 @@ void run(const StabilityOptions& o) {
                          {"damping_ratio", p.hunting.damping_ratio}});
   }
   const analysis::CriticalSpeed cs =
-      analysis::critical_speed(f, speeds.front(), speeds.back(), static_cast<int>(speeds.size()), 1e-3);
+      analysis::critical_speed(model, speeds.front(), speeds.back(), static_cast<int>(speeds.size()), 1e-3);
   nlohmann::json j{{"method", o.method},
                    {"critical_speed", cs.found ? nlohmann::json(cs.speed) : nlohmann::json()},
                    {"critical_frequency", cs.found ? nlohmann::json(cs.frequency) : nlohmann::json()},
-                   {"message", cs.message},
+                   {"message", cs.summary.message},
+                   {"search", solve::to_string(cs.summary.termination)},
                    {"hunting", hunting},
                    {"failed", failed}};
   if (!o.out.empty()) {
@@ -61,7 +62,7 @@ void run(const StabilityOptions& o) {
   if (o.json) {
     fmt::print("{}\n", j.dump());
   } else {
-    fmt::print("{} ({} linear analysis)\n", cs.message, o.method);
+    fmt::print("{} ({} linear analysis)\n", cs.summary.message, o.method);
     for (const auto& e : failed)
       fmt::print("at {} m/s: no result ({})\n", e["speed"].get<double>(), e["message"].get<std::string>());
     if (cs.found) fmt::print("critical speed {:.3f} m/s, hunting frequency {:.3f} Hz\n", cs.speed, cs.frequency);

@@ -7,7 +7,7 @@ target_include_directories(wheelset_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(wheelset_lib PUBLIC cxx_std_20)
 target_link_libraries(wheelset_lib
   PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-  PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
+  PRIVATE SUNDIALS::arkode_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
   PRIVATE wheelset_warnings)
 target_compile_definitions(wheelset_lib PUBLIC WHEELSET_VERSION="${PROJECT_VERSION}"
   PRIVATE WHEELSET_DATA_DIR="${WHEELSET_DATA_DIR}")  # the shipped profiles behind built-in names (io/case_geometry)

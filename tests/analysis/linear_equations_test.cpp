@@ -67,16 +67,15 @@ struct Switches {
   bool spin_moment = true;
 };
 
-// The reduced/classical configuration of stability_test.cpp with every term on unless switched off.
-ModelFactory cone_factory(Switches s) {
-  ModelFactory f;
-  f.config = linear_config(dynamics::ModelConfig{}, LinearMethod::classical);
-  f.config.terms.contact_lead = true;
-  f.config.contact.spin_creep = true;
-  f.config.terms.gyroscopic = s.gyroscopic;
-  f.config.contact.spin_moment = s.spin_moment;
-  f.geometry = cone();
-  return f;
+// The reduced/classical configuration of stability_test.cpp with every term on unless switched off, at speed V.
+dynamics::WheelsetModel cone_model(Switches s, double V) {
+  dynamics::ModelConfig c = linear_config(dynamics::ModelConfig{}, LinearMethod::classical);
+  c.terms.contact_lead = true;
+  c.contact.spin_creep = true;
+  c.terms.gyroscopic = s.gyroscopic;
+  c.contact.spin_moment = s.spin_moment;
+  c.speed = V;
+  return dynamics::WheelsetModel(c, cone());
 }
 
 // Constants of the exact reference geometry at the centred position, by central differences of its exact solution.
@@ -195,10 +194,13 @@ LinearEquations closed_form(const dynamics::WheelsetModel& model, const ConeGeom
 
 // Numerical linearisation of the full model about its (centred) equilibrium.
 Eigen::MatrixXd numerical_jacobian(const dynamics::WheelsetModel& m) {
-  const std::vector<double> x = find_equilibrium(m, std::vector<double>(5, 0.0));
-  EXPECT_LT(std::abs(x[kY]), 1e-12);
-  EXPECT_LT(std::abs(x[kPsi]), 1e-12);
-  return jacobian(m, x);
+  const Equilibrium eq = find_equilibrium(m, m.inputs(), std::vector<double>(5, 0.0));
+  EXPECT_TRUE(eq.summary.converged()) << eq.summary.message;
+  EXPECT_LT(std::abs(eq.x[kY]), 1e-12);
+  EXPECT_LT(std::abs(eq.x[kPsi]), 1e-12);
+  const std::optional<Eigen::MatrixXd> J = jacobian(m, m.inputs(), eq.x);
+  EXPECT_TRUE(J.has_value());
+  return J.value_or(Eigen::MatrixXd::Zero(5, 5));
 }
 
 // Relative tolerance of each entry of the rows y'' and psi'' (columns y, y', psi, psi'). Observed agreement: the
@@ -224,8 +226,7 @@ class LinearEquationsAgainstJacobian : public ::testing::TestWithParam<Case> {};
 
 TEST_P(LinearEquationsAgainstJacobian, EveryEntryOfTheAccelerationRowsMatches) {
   const Case& c = GetParam();
-  const ModelFactory f = cone_factory(c.switches);
-  const dynamics::WheelsetModel m = f.at_speed(c.speed);
+  const dynamics::WheelsetModel m = cone_model(c.switches, c.speed);
   const LinearEquations L = closed_form(m, cone_geometry(*cone()));
   const Eigen::Matrix4d A = L.state_matrix();
   const Eigen::MatrixXd J = numerical_jacobian(m);
@@ -284,7 +285,7 @@ TEST(LinearEquations, GeometryConstantsOfTheExactConeMatchTheSpecFormulas) {
 // Jacobian's noise is ~1e-11 of an entry, hence the floor of 1e-9 of the entry for the changes that vanish).
 void expect_change_matches(const Switches& off, double V) {
   const ConeGeometry geo = cone_geometry(*cone());
-  const dynamics::WheelsetModel m_on = cone_factory({}).at_speed(V), m_off = cone_factory(off).at_speed(V);
+  const dynamics::WheelsetModel m_on = cone_model({}, V), m_off = cone_model(off, V);
   const Eigen::MatrixXd D = numerical_jacobian(m_on) - numerical_jacobian(m_off);
   const Eigen::Matrix4d A_on = closed_form(m_on, geo).state_matrix();
   const Eigen::Matrix4d Dc = A_on - closed_form(m_off, geo).state_matrix();
@@ -299,7 +300,7 @@ TEST(LinearEquations, GyroscopicTermsAreTheSkewPairG) {
   // Switching the gyroscopic moments off changes exactly two entries: y''/psi' by +G/m_e and psi''/y' by -G/I_z,
   // G = I_y omega_2 phi' with the equilibrium spin omega_2 = rho V/r0.
   for (const double V : {5.0, 20.0, 40.0}) {
-    const LinearEquations L = closed_form(cone_factory({}).at_speed(V), cone_geometry(*cone()));
+    const LinearEquations L = closed_form(cone_model({}, V), cone_geometry(*cone()));
     const double phi1 = cone_slope / (a0 - cone_slope * r0);
     EXPECT_TRUE(test::near_rel(L.G, 200 * L.rho * V * phi1 / r0, 1e-9));
     expect_change_matches({false, true}, V);
@@ -317,9 +318,9 @@ TEST(LinearEquations, SpinMomentTermsAreTheYawF23AndF33TermsAndTheBrakedEquilibr
   // Leaving them out fails the all-terms comparison above at 6e-7 (psi''/y) and 1.5e-7 (y''/psi' at 40 m/s).
   for (const double V : {5.0, 20.0, 40.0}) {
     expect_change_matches({true, false}, V);
-    const dynamics::WheelsetModel m = cone_factory({}).at_speed(V);
-    const std::vector<double> x = find_equilibrium(m, std::vector<double>(5, 0.0));
-    EXPECT_TRUE(test::near_rel(x[kBeta], closed_form(m, cone_geometry(*cone())).beta_eq, 1e-6));
+    const dynamics::WheelsetModel m = cone_model({}, V);
+    const Equilibrium eq = find_equilibrium(m, m.inputs(), std::vector<double>(5, 0.0));
+    EXPECT_TRUE(test::near_rel(eq.x[kBeta], closed_form(m, cone_geometry(*cone())).beta_eq, 1e-6));
   }
 }
 
@@ -327,9 +328,9 @@ TEST(LinearEquations, CamberForceCorrectionsMatchTheSpecPrototypeAndAreResolved)
   // E8 and the reference prototype's figures (docs/model.md §12.15, E7-E9; its f23 = 15.2 kN m, its elastic constants
   // unstated, hence 1 %): K_c,yy -12.8 N/m, K_c,psipsi about -76 N m/rad, k_yy 12,451 N/m, k_psipsi 27,089 N m/rad and
   // -3,337 N m/rad without the spin moment. The corrections are more than 1e4 times the tolerances used above.
-  const dynamics::WheelsetModel m = cone_factory({}).at_speed(20);
+  const dynamics::WheelsetModel m = cone_model({}, 20);
   const LinearEquations L = closed_form(m, cone_geometry(*cone()));
-  const LinearEquations L_no_m3 = closed_form(cone_factory({true, false}).at_speed(20), cone_geometry(*cone()));
+  const LinearEquations L_no_m3 = closed_form(cone_model({true, false}, 20), cone_geometry(*cone()));
   const contact::CreepStiffness f = frozen_creep_coefficients(m);
   const double td = cone_slope;  // tan d0
   EXPECT_TRUE(test::near_rel(L.K_c_psipsi, -2 * f.f23 * td * td * L.rho, 1e-9));

@@ -27,16 +27,14 @@ constexpr double lambda = 0.05, r0 = 0.42, a0 = 0.75;
 // Hertz ellipse of a 0.42 m wheel (flat cone) on a 0.254 m rail crown, per N^(1/3).
 contact::HertzPatch unit_patch() { return contact::hertz(1.0, 0.5 / r0, 0.5 / 0.254, contact::Elastic::steel()); }
 
-ModelFactory cone_factory(bool lead, bool spin, bool gyro, bool m3) {
+dynamics::WheelsetModel cone_model(bool lead, bool spin, bool gyro, bool m3) {
   const contact::HertzPatch h = unit_patch();
-  ModelFactory f;
-  f.config = linear_config(dynamics::ModelConfig{}, LinearMethod::classical);
-  f.config.terms.contact_lead = lead;
-  f.config.contact.spin_creep = spin;
-  f.config.terms.gyroscopic = gyro;
-  f.config.contact.spin_moment = m3;
-  f.geometry = std::make_shared<test::ConeOnKnifeEdges>(lambda, r0, a0, h.a, h.b);
-  return f;
+  dynamics::ModelConfig c = linear_config(dynamics::ModelConfig{}, LinearMethod::classical);
+  c.terms.contact_lead = lead;
+  c.contact.spin_creep = spin;
+  c.terms.gyroscopic = gyro;
+  c.contact.spin_moment = m3;
+  return dynamics::WheelsetModel(c, std::make_shared<test::ConeOnKnifeEdges>(lambda, r0, a0, h.a, h.b));
 }
 
 struct PrototypeCase {
@@ -52,8 +50,9 @@ TEST_P(AgainstSpecPrototype, CriticalSpeedMatchesWithinOnePercent) {
   // The prototype's elastic constants are not stated; the terms that set the critical speed (K_g, K_psig, the
   // spin-creep force) barely depend on them (docs/model.md §12.15), hence 1%.
   const PrototypeCase& p = GetParam();
-  const CriticalSpeed c = critical_speed(cone_factory(p.lead, p.spin, p.gyro, p.m3), 0.3, 12, 24, 1e-4);
-  ASSERT_TRUE(c.found) << c.message;
+  const CriticalSpeed c = critical_speed(cone_model(p.lead, p.spin, p.gyro, p.m3), 0.3, 12, 24, 1e-4);
+  ASSERT_TRUE(c.found) << c.summary.message;
+  EXPECT_TRUE(c.summary.converged());
   EXPECT_TRUE(near_rel(c.speed, p.critical_speed, 0.01));
 }
 
@@ -69,7 +68,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(Stability, HuntingFrequencyAt30MetresPerSecondMatchesThePrototype) {
   // docs/model.md §12.15: 1.90 Hz with all terms (Klingel with lambda_e: 1.93 Hz).
-  const StabilityPoint p = stability_at(cone_factory(true, true, true, true), 30);
+  const StabilityPoint p = stability_at(cone_model(true, true, true, true), 30);
   ASSERT_TRUE(p.has_hunting);
   EXPECT_TRUE(near_rel(p.hunting.frequency, 1.90, 0.01));
   EXPECT_GT(p.hunting.eigenvalue.real(), 0);  // unstable above 1.92 m/s
@@ -80,10 +79,9 @@ TEST(Stability, ReducedModelMatchesTheClosedForm2DofCriticalSpeed) {
   // m -> m_e = m + I_x phi'^2, P = 2 f22 c_y^2, D = 2 f22 c_y / cos(d0), Q = 2 f11 a^2, C = 2 f11 a lambda_e / r0,
   // K = W z''(0), c_y = (1 + r0 phi') cos d0 + a phi' sin d0, with the contact lead, spin creep, gyroscopic terms
   // and spin moment switched off.
-  const ModelFactory f = cone_factory(false, false, false, false);
-  const dynamics::WheelsetModel m = f.at_speed(10);
+  const dynamics::WheelsetModel m = cone_model(false, false, false, false);
   dynamics::ConstraintGeometry g;
-  f.geometry->at(0, 0, g);
+  m.geometry().at(0, 0, g);
   const double W = m.axle_load(), d0 = std::atan(lambda);
   const contact::HertzPatch h = unit_patch();
   const double n13 = std::cbrt(0.5 * W);
@@ -100,7 +98,7 @@ TEST(Stability, ReducedModelMatchesTheClosedForm2DofCriticalSpeed) {
   const double den = (me * Q + I * P) * (me * Q + I * P) * C * D - K * K * I * I * P * Q;
   ASSERT_GT(den, 0);
   const double v_closed = Q * std::sqrt(num / den);
-  const CriticalSpeed c = critical_speed(f, 1, 12, 12, 1e-5);
+  const CriticalSpeed c = critical_speed(m, 1, 12, 12, 1e-5);
   ASSERT_TRUE(c.found);
   EXPECT_TRUE(near_rel(c.speed, v_closed, 2e-3)) << "closed form " << v_closed << " m/s";
   const double w_c = std::sqrt(K * Q / (me * Q + I * P));
@@ -127,10 +125,11 @@ TEST(Stability, GrowthRateAndFrequencyOfASmallOscillationMatchTheLeadingEigenval
   // The paper's geometry (AAR 1:20 on 136RE), classical linear creep in both: a time simulation from a 0.1 mm
   // offset at 20 m/s grows as exp(Re(lambda) t) and oscillates at Im(lambda)/(2 pi) of the hunting eigenvalue.
   const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml");
-  const ModelFactory f{linear_config(c.model, LinearMethod::classical), c.geometry, c.track};
-  const StabilityPoint p = stability_at(f, 20);
+  dynamics::ModelConfig config = linear_config(c.model, LinearMethod::classical);
+  config.speed = 20;
+  const dynamics::WheelsetModel m(config, c.geometry, c.track);
+  const StabilityPoint p = stability_at(m, 20);
   ASSERT_TRUE(p.has_hunting);
-  const dynamics::WheelsetModel m = f.at_speed(20);
   solve::SimulationOptions o;
   o.end_time = 5.0;
   o.output_interval = 1e-3;

@@ -129,7 +129,7 @@ TEST(SteadyStateTwoPoint, WithTheTreadSideRequiredForceTheFlangeCarriesNothing) 
       ASSERT_TRUE(one.converged) << one.message;
       ASSERT_FALSE(one.e.contact[wheel].geometry.flange);
       const SteadyState two = steady_state(m, two_point(wheel, psi, one.required_lateral_force));
-      ASSERT_EQ(two.iterations > 0 && two.e.contacts == 3, true) << two.message;
+      ASSERT_EQ(two.solver.iterations > 0 && two.e.contacts == 3, true) << two.message;
       EXPECT_TRUE(two.e.contact[wheel].geometry.flange);
       EXPECT_FALSE(two.e.contact[2].geometry.flange);
       EXPECT_NEAR(two.e.contact[wheel].N, 0.0, 1e-6 * W);                           // flange

@@ -30,24 +30,19 @@ dynamics::ModelConfig linear_config(dynamics::ModelConfig base, LinearMethod met
   return base;
 }
 
-WheelsetModel ModelFactory::at_speed(double speed) const {
-  dynamics::ModelConfig c = config;
-  c.speed = speed;
-  return WheelsetModel(c, geometry, track);
-}
-
 namespace {
 
-bool eval(const WheelsetModel& m, double t, const std::vector<double>& x, std::vector<double>& dx) {
+bool eval(const WheelsetModel& m, const dynamics::Inputs& in, double t, const std::vector<double>& x,
+          std::vector<double>& dx) {
   Evaluation e;
   double N[3] = {0.5 * m.axle_load(), 0.5 * m.axle_load(), 0.0};
   dx.resize(x.size());
-  return m.evaluate(t, x.data(), dx.data(), e, N);
+  return m.evaluate(in, t, x.data(), dx.data(), e, N);
 }
 
 }  // namespace
 
-std::vector<double> find_equilibrium(const WheelsetModel& model, std::vector<double> x) {
+Equilibrium find_equilibrium(const WheelsetModel& model, const dynamics::Inputs& in, std::vector<double> guess) {
   using dynamics::kBeta, dynamics::kPsi, dynamics::kY, dynamics::kYd, dynamics::kPsid;
   // Unknowns: y, psi, beta (and the rail displacements); residuals: their accelerations.
   std::vector<int> idx = {kY, kPsi, kBeta};
@@ -57,33 +52,31 @@ std::vector<double> find_equilibrium(const WheelsetModel& model, std::vector<dou
     res.insert(res.end(), {dynamics::kRailLd, dynamics::kRailRd});
   }
   const int n = static_cast<int>(idx.size());
-  for (int i : {kYd, kPsid}) x[static_cast<std::size_t>(i)] = 0;
-  std::vector<double> dx;
-  const double steps[] = {1e-7, 1e-7, 1e-5, 1e-7, 1e-7};
-  for (int it = 0; it < 50; ++it) {
-    if (!eval(model, 0, x, dx)) throw DomainError("equilibrium: the normal forces cannot be solved");
-    Eigen::VectorXd r(n);
-    for (int k = 0; k < n; ++k) r(k) = dx[static_cast<std::size_t>(res[static_cast<std::size_t>(k)])];
-    if (r.cwiseAbs().maxCoeff() < 1e-11) return x;
-    Eigen::MatrixXd J(n, n);
-    for (int j = 0; j < n; ++j) {
-      std::vector<double> xp = x, xm = x, dp, dm;
-      const double h = steps[j];
-      xp[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])] += h;
-      xm[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])] -= h;
-      if (!eval(model, 0, xp, dp) || !eval(model, 0, xm, dm)) throw DomainError("equilibrium: evaluation failed");
-      for (int k = 0; k < n; ++k) {
-        const auto rk = static_cast<std::size_t>(res[static_cast<std::size_t>(k)]);
-        J(k, j) = (dp[rk] - dm[rk]) / (2 * h);
-      }
-    }
-    const Eigen::VectorXd d = J.fullPivLu().solve(r);
-    for (int j = 0; j < n; ++j) x[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])] -= d(j);
-  }
-  throw DomainError("equilibrium: Newton did not converge in 50 iterations");
+  auto at = [](const std::vector<int>& v, int j) { return static_cast<std::size_t>(v[static_cast<std::size_t>(j)]); };
+  Equilibrium eq;
+  eq.x = std::move(guess);
+  for (int i : {kYd, kPsid}) eq.x[static_cast<std::size_t>(i)] = 0;
+  std::vector<double> x = eq.x, dx;
+  const solve::Residual F = [&](const Eigen::VectorXd& u, Eigen::VectorXd& r) {
+    for (int j = 0; j < n; ++j) x[at(idx, j)] = u(j);
+    if (!eval(model, in, 0, x, dx)) return false;
+    r.resize(n);
+    for (int j = 0; j < n; ++j) r(j) = dx[at(res, j)];
+    return true;
+  };
+  Eigen::VectorXd u(n);
+  for (int j = 0; j < n; ++j) u(j) = eq.x[at(idx, j)];
+  solve::NewtonOptions options;
+  options.step = Eigen::VectorXd((Eigen::VectorXd(5) << 1e-7, 1e-7, 1e-5, 1e-7, 1e-7).finished().head(n));
+  options.tolerance = 1e-11;
+  options.max_iterations = 50;
+  eq.summary = solve::solve_nonlinear(F, u, options);
+  for (int j = 0; j < n; ++j) eq.x[at(idx, j)] = u(j);
+  return eq;
 }
 
-Eigen::MatrixXd jacobian(const WheelsetModel& model, const std::vector<double>& x, double t) {
+std::optional<Eigen::MatrixXd> jacobian(const WheelsetModel& model, const dynamics::Inputs& in,
+                                        const std::vector<double>& x, double t) {
   const int n = model.state_size();
   Eigen::MatrixXd J(n, n);
   std::vector<double> dp, dm;
@@ -94,8 +87,7 @@ Eigen::MatrixXd jacobian(const WheelsetModel& model, const std::vector<double>& 
     std::vector<double> xp = x, xm = x;
     xp[static_cast<std::size_t>(j)] += h;
     xm[static_cast<std::size_t>(j)] -= h;
-    if (!eval(model, t, xp, dp) || !eval(model, t, xm, dm))
-      throw DomainError("linearisation: the normal forces cannot be solved next to the equilibrium");
+    if (!eval(model, in, t, xp, dp) || !eval(model, in, t, xm, dm)) return std::nullopt;
     for (int i = 0; i < n; ++i) J(i, j) = (dp[static_cast<std::size_t>(i)] - dm[static_cast<std::size_t>(i)]) / (2 * h);
   }
   return J;
@@ -127,34 +119,50 @@ bool hunting_mode(const std::vector<Mode>& ms, Mode& out) {
   return false;
 }
 
-StabilityPoint stability_at(const ModelFactory& f, double speed) {
-  const WheelsetModel m = f.at_speed(speed);
+StabilityPoint stability_at(const WheelsetModel& model, double speed) {
+  require_positive(speed, "speed", "m/s");
+  dynamics::Inputs in = model.inputs();
+  in.speed = speed;
   StabilityPoint p;
   p.speed = speed;
-  try {
-    p.equilibrium = find_equilibrium(m, std::vector<double>(static_cast<std::size_t>(m.state_size()), 0.0));
-    p.modes = modes(jacobian(m, p.equilibrium));
-  } catch (const DomainError& e) {  // this speed's outcome, not the end of a sweep
+  const Equilibrium eq =
+      find_equilibrium(model, in, std::vector<double>(static_cast<std::size_t>(model.state_size()), 0.0));
+  p.equilibrium = eq.x;
+  if (!eq.summary.converged()) {  // this speed's outcome, not the end of a sweep
     p.ok = false;
-    p.message = e.what();
+    p.message = "equilibrium: " + eq.summary.message;
     return p;
   }
+  const std::optional<Eigen::MatrixXd> J = jacobian(model, in, p.equilibrium);
+  if (!J) {
+    p.ok = false;
+    p.message = "linearisation: the normal forces cannot be solved next to the equilibrium";
+    return p;
+  }
+  p.modes = modes(*J);
   p.has_hunting = hunting_mode(p.modes, p.hunting);
   return p;
 }
 
-CriticalSpeed critical_speed(const ModelFactory& f, double from, double to, int n, double tolerance) {
+CriticalSpeed critical_speed(const WheelsetModel& model, double from, double to, int n, double tolerance) {
   require_positive(from, "lowest speed", "m/s");
   if (!(to > from)) throw InputError(fmt::format("speed range {}:{} m/s must increase", from, to));
   if (n < 2) throw InputError("the speed grid needs at least 2 speeds");
   require_positive(tolerance, "critical-speed tolerance", "m/s");
+  CriticalSpeed c;
+  solve::SolverSummary& s = c.summary;
+  auto finish = [&](solve::SolverTermination t, std::string message) {
+    s.termination = t;
+    s.message = std::move(message);
+    return c;
+  };
   // The hunting mode's growth rate at v; nullopt where the equilibrium or the linearisation failed.
   auto growth = [&](double v) -> std::optional<double> {
-    const StabilityPoint p = stability_at(f, v);
+    ++s.evaluations;
+    const StabilityPoint p = stability_at(model, v);
     if (!p.ok) return std::nullopt;
     return p.has_hunting ? p.hunting.eigenvalue.real() : -1e300;
   };
-  CriticalSpeed c;
   // Grid points that fail are skipped: the bracket runs from the last speed that worked.
   int k = 0;
   std::optional<double> g0;
@@ -163,14 +171,12 @@ CriticalSpeed critical_speed(const ModelFactory& f, double from, double to, int 
     v0 = from + (to - from) * k / (n - 1);
     g0 = growth(v0);
   }
-  if (!g0) {
-    c.message = fmt::format("the equilibrium could not be found at any speed from {} to {} m/s", from, to);
-    return c;
-  }
-  if (*g0 >= 0) {
-    c.message = fmt::format("the hunting mode is unstable already at the lowest speed, {} m/s", v0);
-    return c;
-  }
+  if (!g0)
+    return finish(solve::SolverTermination::evaluation_failed,
+                  fmt::format("the equilibrium could not be found at any speed from {} to {} m/s", from, to));
+  if (*g0 >= 0)
+    return finish(solve::SolverTermination::no_root,
+                  fmt::format("the hunting mode is unstable already at the lowest speed, {} m/s", v0));
   int failed = 0;
   for (; k < n; ++k) {
     const double v1 = from + (to - from) * k / (n - 1);
@@ -179,30 +185,33 @@ CriticalSpeed critical_speed(const ModelFactory& f, double from, double to, int 
       ++failed;
       continue;
     }
-    if (*g1 >= 0) {
-      double lo = v0, hi = v1;
-      while (hi - lo > tolerance) {
-        const double mid = 0.5 * (lo + hi);
-        const std::optional<double> gm = growth(mid);
-        if (!gm) break;  // (the bracket so far is the answer: said in the message below)
-        (*gm >= 0 ? hi : lo) = mid;
-      }
-      c.found = true;
-      c.speed = 0.5 * (lo + hi);
-      const StabilityPoint p = stability_at(f, c.speed);
-      c.frequency = p.hunting.frequency;
-      c.message = hi - lo > tolerance
-                      ? fmt::format("hunting becomes unstable between {:.4f} and {:.4f} m/s (the equilibrium could not "
-                                    "be found at a speed between)", lo, hi)
-                      : fmt::format("hunting becomes unstable at {:.4f} m/s", c.speed);
-      return c;
+    if (*g1 < 0) {
+      v0 = v1;
+      continue;
     }
-    v0 = v1;
+    double lo = v0, hi = v1;
+    while (hi - lo > tolerance) {
+      ++s.iterations;
+      const double mid = 0.5 * (lo + hi);
+      const std::optional<double> gm = growth(mid);
+      if (!gm) break;  // (the bracket so far is the answer: said in the message below)
+      (*gm >= 0 ? hi : lo) = mid;
+    }
+    c.found = true;
+    c.speed = 0.5 * (lo + hi);
+    c.frequency = stability_at(model, c.speed).hunting.frequency;
+    ++s.evaluations;
+    s.residual = hi - lo;
+    if (hi - lo > tolerance)
+      return finish(solve::SolverTermination::stalled,
+                    fmt::format("hunting becomes unstable between {:.4f} and {:.4f} m/s (the equilibrium could not "
+                                "be found at a speed between)", lo, hi));
+    return finish(solve::SolverTermination::converged, fmt::format("hunting becomes unstable at {:.4f} m/s", c.speed));
   }
-  c.message = failed == 0 ? fmt::format("the hunting mode is stable at every speed up to {} m/s", to)
-                           : fmt::format("the hunting mode is stable at every speed where the equilibrium was found, up "
-                                         "to {} m/s ({} of the speeds without an equilibrium)", v0, failed);
-  return c;
+  return finish(solve::SolverTermination::no_root,
+                failed == 0 ? fmt::format("the hunting mode is stable at every speed up to {} m/s", to)
+                            : fmt::format("the hunting mode is stable at every speed where the equilibrium was found, "
+                                          "up to {} m/s ({} of the speeds without an equilibrium)", v0, failed));
 }
 
 }  // namespace wheelset::analysis

@@ -6,10 +6,12 @@
 #include <Eigen/Dense>
 #include <complex>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "wheelset/dynamics/model.hpp"
+#include "wheelset/solve/nonlinear.hpp"
 
 namespace wheelset::analysis {
 
@@ -23,14 +25,21 @@ LinearMethod linear_method_from_name(const std::string& name);  ///< "classical"
 /// The configuration used for a linear analysis of `base` by `method`.
 dynamics::ModelConfig linear_config(dynamics::ModelConfig base, LinearMethod method);
 
-/// Equilibrium with all velocities zero: solves for (y, psi, beta) so that their accelerations vanish, starting
-/// from `guess` (a state vector). Throws DomainError if Newton does not converge.
-std::vector<double> find_equilibrium(const dynamics::WheelsetModel& model, std::vector<double> guess);
+/// An equilibrium with all velocities zero and how its solve ended.
+struct Equilibrium {
+  std::vector<double> x;         ///< state vector (the last iterate when not converged)
+  solve::SolverSummary summary;  ///< Newton (KINSOL) on (y, psi, beta[, y_rL, y_rR]), their accelerations zero
+};
+/// The equilibrium at the inputs `in` (speed, loads), from the state `guess`.
+Equilibrium find_equilibrium(const dynamics::WheelsetModel& model, const dynamics::Inputs& in,
+                             std::vector<double> guess);
 
 /// Jacobian df/dx at x by central differences. Steps: 1e-6 m (y, rails), 1e-6 rad (psi), 1e-5 for rates and
 /// 1e-4 rad/s for beta: small against the nonlinearity scales (mm, mrad), large against the normal-force
-/// iteration noise (its tolerance is tightened to 1e-13 W for the linearisation).
-Eigen::MatrixXd jacobian(const dynamics::WheelsetModel& model, const std::vector<double>& x, double t = 0);
+/// iteration noise (linear_config tightens its tolerance to 1e-13 W). Nullopt where the normal forces cannot be
+/// solved next to x.
+std::optional<Eigen::MatrixXd> jacobian(const dynamics::WheelsetModel& model, const dynamics::Inputs& in,
+                                        const std::vector<double>& x, double t = 0);
 
 struct Mode {
   std::complex<double> eigenvalue;  ///< [1/s]
@@ -53,26 +62,23 @@ struct StabilityPoint {
   bool has_hunting = false;
 };
 
-/// A model factory: the analysis re-creates the model at each speed.
-struct ModelFactory {
-  dynamics::ModelConfig config;
-  std::shared_ptr<const dynamics::GeometrySource> geometry;
-  track::Track track;
-  dynamics::WheelsetModel at_speed(double speed) const;
-};
-
-/// The linear analysis at one speed; a failed equilibrium or linearisation is that point's outcome (ok = false).
-StabilityPoint stability_at(const ModelFactory& f, double speed);
+/// The linear analysis of `model` (made with linear_config) at one speed; a failed equilibrium or linearisation is
+/// that point's outcome (ok = false).
+StabilityPoint stability_at(const dynamics::WheelsetModel& model, double speed);
 
 struct CriticalSpeed {
   bool found = false;
   double speed = 0;      ///< [m/s]
   double frequency = 0;  ///< hunting frequency at the critical speed [Hz]
-  std::string message;   ///< e.g. "unstable at every speed from ..." or "stable up to ..."
+  /// The search: converged (found to the tolerance), no_root (stable over the range, or unstable at its start),
+  /// stalled (the bracket could not be refined: a speed between has no equilibrium), evaluation_failed (no speed
+  /// has one). Its message says which in words ("hunting becomes unstable at ...", "stable up to ..."); iterations
+  /// are the bisection steps, evaluations the linear analyses.
+  solve::SolverSummary summary;
 };
 
 /// Smallest speed in [from, to] at which the hunting mode's real part crosses zero, located on a grid of n speeds
 /// and refined by bisection to `tolerance` [m/s]. Speeds whose equilibrium fails are skipped.
-CriticalSpeed critical_speed(const ModelFactory& f, double from, double to, int n, double tolerance = 1e-3);
+CriticalSpeed critical_speed(const dynamics::WheelsetModel& model, double from, double to, int n, double tolerance = 1e-3);
 
 }  // namespace wheelset::analysis

@@ -3,8 +3,9 @@
 // and yaw psi (angle of attack), all velocities zero and a constant curve, it solves for the spin equilibrium beta, the
 // normal and creep forces, and the lateral force and yaw moment that must be applied to the wheelset (by a
 // suspension) to hold it there. With flexible rails the rail deflections are solved too.
-// Implementation: Newton on (beta, Q, M[, y_rL, y_rR]) so that the spin, lateral and yaw accelerations (and the
-// rail accelerations) of the full model vanish, with Q, M applied as external lateral force and yaw moment.
+// Implementation: Newton (solve::solve_nonlinear, KINSOL) on (beta, Q, M[, y_rL, y_rR]) so that the spin, lateral and
+// yaw accelerations (and the rail accelerations) of the full model vanish, with Q, M applied as the external lateral
+// force and yaw moment of the evaluation's inputs (dynamics::Inputs: the model is not rebuilt).
 //
 // Two-point contact (tread and flange of one wheel k, docs/model.md §12.10 table). Rigid rails: y is locked at that
 // wheel's contact jump, so the lateral equation determines the tread/flange split and Q must be given (Q_in). Newton
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "wheelset/dynamics/model.hpp"
+#include "wheelset/solve/nonlinear.hpp"
 
 namespace wheelset::analysis {
 
@@ -49,6 +51,7 @@ struct SteadyState {
   /// numbers of the pulling solution kept and the reason in `message` and `two_point`).
   bool converged = false;
   std::string message;
+  solve::SolverSummary solver;   ///< how Newton ended and what it cost
   double y = 0;                  ///< lateral displacement of the steady state (two-point, rigid: the jump) [m]
   double beta = 0;               ///< spin equilibrium perturbation [rad/s]
   double beta_fraction = 0;      ///< r0 beta / V: fractional change of the rolling speed [-]
@@ -59,7 +62,6 @@ struct SteadyState {
   dynamics::Evaluation e;        ///< forces, creepages, L/V at the steady state (two-point: contact[2] the tread)
   double lateral_force_norm = 0; ///< sum F_y / (mu W)
   double yaw_moment_norm = 0;    ///< sum M_z / (mu W a)
-  int iterations = 0;
   TwoPointStatus two_point = TwoPointStatus::none;
   /// Two-point contact: Q_in at which the flange force vanishes and at which the tread force vanishes (the
   /// single-point required lateral forces on the tread and on the flange side of the jump) [N]; NaN if unsolved.

@@ -16,6 +16,18 @@ double nadal_limit(double flange_angle, double mu) {
   return (t - mu) / (1 + mu * t);
 }
 
+void check_inputs(const Inputs& in) {
+  require_positive(in.speed, "forward speed", "m/s");
+  require_positive(in.normal_tolerance, "normal-force tolerance", "");
+  const Loads& l = in.loads;
+  require_non_negative(l.cg_vertical, "cg vertical load", "N");
+  require_non_negative(l.wheel_left, "left wheel load", "N");
+  require_non_negative(l.wheel_right, "right wheel load", "N");
+  require_positive(l.journal_half_spacing, "journal half spacing", "m");
+  require_finite(l.lateral_force, "external lateral force", "N");
+  require_finite(l.yaw_moment, "external yaw moment", "N m");
+}
+
 WheelsetModel::WheelsetModel(ModelConfig config, std::shared_ptr<const GeometrySource> geometry, track::Track track)
     : config_(std::move(config)),
       geometry_(std::move(geometry)),
@@ -27,19 +39,12 @@ WheelsetModel::WheelsetModel(ModelConfig config, std::shared_ptr<const GeometryS
   require_positive(in.roll_inertia, "wheelset roll inertia", "kg m^2");
   require_positive(in.yaw_inertia, "wheelset yaw inertia", "kg m^2");
   require_positive(in.spin_inertia, "wheelset spin inertia", "kg m^2");
-  require_positive(config_.speed, "forward speed", "m/s");
   // mu = 0 is allowed here: a frictionless contact (no creep forces), used by the energy reference test.
   require_non_negative(config_.contact.mu_tread, "tread friction coefficient", "");
   require_non_negative(config_.contact.mu_flange, "flange friction coefficient", "");
-  require_positive(config_.contact.normal_tolerance, "normal-force tolerance", "");
   if (config_.contact.max_iterations < 1) throw InputError("normal-force iteration cap must be >= 1");
-  const Loads& l = config_.loads;
-  require_non_negative(l.cg_vertical, "cg vertical load", "N");
-  require_non_negative(l.wheel_left, "left wheel load", "N");
-  require_non_negative(l.wheel_right, "right wheel load", "N");
-  require_positive(l.journal_half_spacing, "journal half spacing", "m");
-  require_finite(l.lateral_force, "external lateral force", "N");
-  require_finite(l.yaw_moment, "external yaw moment", "N m");
+  inputs_ = {config_.speed, config_.loads, config_.contact.normal_tolerance};
+  check_inputs(inputs_);
   const Suspension& s = config_.suspension;
   require_non_negative(s.longitudinal_stiffness, "suspension longitudinal stiffness", "N/m");
   require_non_negative(s.longitudinal_damping, "suspension longitudinal damping", "N s/m");
@@ -339,9 +344,19 @@ WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x, double y_
 
 bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation& e, double N_guess[3],
                              ContactMode mode) const {
+  return evaluate(inputs_, t, x, dxdt, e, N_guess, mode);
+}
+
+bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation& e, NormalForceMemory& memory,
+                             ContactMode mode) const {
+  return evaluate(inputs_, t, x, dxdt, e, memory, mode);
+}
+
+bool WheelsetModel::evaluate(const Inputs& in, double t, const double* x, double* dxdt, Evaluation& e,
+                             double N_guess[3], ContactMode mode) const {
   NormalForceMemory memory;
   std::copy(N_guess, N_guess + 3, memory.N);
-  const bool ok = evaluate(t, x, dxdt, e, memory, mode);
+  const bool ok = evaluate(in, t, x, dxdt, e, memory, mode);
   if (ok) std::copy(memory.N, memory.N + 3, N_guess);
   return ok;
 }
@@ -352,6 +367,7 @@ using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
 // What one evaluation computes, stage by stage (kinematics -> loads -> assembly -> normal forces -> outputs).
 struct WheelsetModel::Work {
   // The call's inputs.
+  const Inputs* in = nullptr;
   double t = 0;
   ContactMode mode = ContactMode::single;
   bool flex = false, locked = false;
@@ -381,9 +397,10 @@ struct WheelsetModel::Work {
   double N[3] = {0, 0, 0};
 };
 
-bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation& e, NormalForceMemory& memory,
-                             ContactMode mode) const {
+bool WheelsetModel::evaluate(const Inputs& in, double t, const double* x, double* dxdt, Evaluation& e,
+                             NormalForceMemory& memory, ContactMode mode) const {
   Work w;
+  w.in = &in;
   w.t = t;
   w.mode = mode;
   if (!kinematics(x, e, w)) return false;
@@ -397,7 +414,7 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
 // Track, relative coordinates, the contact constraint and its rates, the frame, and each contact's point, axes
 // and creepages (independent of the normal forces). False when the constraint fails (flexible rails).
 bool WheelsetModel::kinematics(const double* x, Evaluation& e, Work& w) const {
-  const double V = config_.speed;
+  const double V = w.in->speed;
   w.flex = config_.rails.flexible;
   // Two-point contact on wheel k: the relative displacement u is locked at the contact jump y_f of that wheel.
   w.locked = w.mode != ContactMode::single;
@@ -495,12 +512,12 @@ bool WheelsetModel::kinematics(const double* x, Evaluation& e, Work& w) const {
 // External loads other than the contacts (force and moment about the cg, in the track frame), the primary
 // suspension, gravity with the track frame's centripetal acceleration, and the frame rates with the track's.
 void WheelsetModel::applied_loads(Work& w) const {
-  const double m = config_.inertia.mass, V = config_.speed;
+  const double m = config_.inertia.mass, V = w.in->speed;
   const Frame& f = w.f;
   const Vector3d e3(0, 0, 1);
   // Moments reach the axle through its bearings, which carry no torque about the axle: an applied yaw moment acts
   // about z_T with its axle component removed.
-  const Loads& L = config_.loads;
+  const Loads& L = w.in->loads;
   w.F_ext = Vector3d(0, L.lateral_force, 0);
   w.M_ext = L.yaw_moment * (e3 - e3.dot(f.e2p) * f.e2p);
   if (L.mode == LoadMode::cg) {  // a constant vertical load at the cg is conservative: potential P z
@@ -619,11 +636,11 @@ void WheelsetModel::assemble(const Evaluation& e, Work& w) const {
 // The normal forces: a quasi-Newton iteration (docs/model.md §5.4) on the creep forces' dependence on N, carrying
 // its memory from one evaluation to the next; then the accelerations of the accepted solution.
 bool WheelsetModel::solve_normal_forces(Evaluation& e, NormalForceMemory& memory, Work& w) const {
-  const double V = config_.speed, W = axle_load(), t = w.t;
+  const double V = w.in->speed, W = axle_load(), t = w.t;
   const bool flex = w.flex;
   const int nc = w.nc;
   const SmallLU lu(w.A);
-  const double tol = config_.contact.normal_tolerance * W;
+  const double tol = w.in->normal_tolerance * W;
   Vec& sol = w.sol;
   sol = Vec(w.n);
   e.converged = false;

@@ -69,6 +69,17 @@ struct NormalForceMemory {
   bool extrapolate = false;     ///< the extrapolation came nearer N than N's predecessor did
 };
 
+/// What one evaluation applies beside the state (docs/model.md §5): the forward speed, the external loads and the
+/// normal-force tolerance. The model's config gives the defaults (WheelsetModel::inputs()); a solver passes its own
+/// to the same model (the steady state its unknown lateral force and yaw moment, the stability sweep each speed)
+/// instead of building a model per value. The vertical loads also set the normalising axle load W, which stays the
+/// config's (axle_load()). No defaults of its own: start from a model's inputs().
+struct Inputs {
+  double speed = 0;             ///< forward speed V [m/s], > 0
+  Loads loads;                  ///< external loads (lateral force and yaw moment may change per call)
+  double normal_tolerance = 0;  ///< normal-force iteration converged when |dN| < tolerance * W [-], > 0
+};
+
 struct ModelConfig {
   Inertia inertia;
   ContactModel contact;
@@ -88,6 +99,8 @@ class WheelsetModel {
   const ModelConfig& config() const { return config_; }
   const GeometrySource& geometry() const { return *geometry_; }
   const track::Track& track() const { return track_; }
+  /// The inputs of the config (speed, loads, normal-force tolerance): what evaluate() applies unless given others.
+  const Inputs& inputs() const { return inputs_; }
   /// Static axle load W = P + m g (cg load) or P_L + P_R + m g (wheel loads) [N]: the normalising load.
   double axle_load() const;
   /// Half the lateral distance between the centred contact points, a in the normalised yaw moment [m].
@@ -102,6 +115,12 @@ class WheelsetModel {
   /// integration).
   bool evaluate(double t, const double* x, double* dxdt, Evaluation& e, NormalForceMemory& memory,
                 ContactMode mode = ContactMode::single) const;
+  /// Both with other inputs than the config's (a solver's unknown loads, another speed). `in` is checked by the
+  /// caller (check_inputs): evaluate() is the inner loop.
+  bool evaluate(const Inputs& in, double t, const double* x, double* dxdt, Evaluation& e, double N_guess[3],
+                ContactMode mode = ContactMode::single) const;
+  bool evaluate(const Inputs& in, double t, const double* x, double* dxdt, Evaluation& e,
+                NormalForceMemory& memory, ContactMode mode = ContactMode::single) const;
 
   /// What a contact-jump impact leads to.
   struct JumpImpact {
@@ -146,6 +165,7 @@ class WheelsetModel {
   void outputs(double* dxdt, Evaluation& e, Work& w) const;
 
   ModelConfig config_;
+  Inputs inputs_;  ///< the config's
   std::shared_ptr<const GeometrySource> geometry_;
   track::Track track_;
   contact::KalkerCoefficientTable kalker_;  ///< Kalker's coefficients at the contact's Poisson's ratio
@@ -153,6 +173,9 @@ class WheelsetModel {
   double r0_ = 0, a0_ = 0;
   GeometryLimits limits_;
 };
+
+/// Throws InputError for a non-positive speed or tolerance or a non-finite or negative load (naming value and unit).
+void check_inputs(const Inputs& in);
 
 /// Nadal's limit (tan d - mu)/(1 + mu tan d) for flange angle d [rad] and friction mu (docs/model.md §12.11).
 double nadal_limit(double flange_angle, double mu);
