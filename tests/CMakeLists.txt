@@ -1,5 +1,5 @@
-# Unit tests (label "unit", also run under the sanitizer preset) and validation tests against published
-# results (label "validation"). Each area adds its sources to the executables from its own folder.
+# Unit tests (labels "unit", "cli" and "slow", all three also run under the sanitizer preset) and validation tests
+# against published results (label "validation"). Each area adds its sources to the executables from its own folder.
 include(GoogleTest)
 
 add_executable(wheelset_unit_tests)
@@ -22,7 +22,14 @@ add_subdirectory(io)
 add_subdirectory(dynamics)
 add_subdirectory(analysis)
 
-gtest_discover_tests(wheelset_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+# Tiers by suite name: "cli" runs the wheelset executable (suites Cli*), "slow" takes over ~2 s (suites *Slow),
+# "unit" is the rest. ctest -L unit is the quick loop; the sanitizer preset runs all three.
+gtest_discover_tests(wheelset_unit_tests TEST_FILTER "Cli*:*/Cli*" TEST_LIST cli_tests
+  PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(wheelset_unit_tests TEST_FILTER "*Slow.*" TEST_LIST slow_tests
+  PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(wheelset_unit_tests TEST_FILTER "-Cli*:*/Cli*:*Slow.*" TEST_LIST unit_tests
+  PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Validation against published results (label "validation"); sources from tests/validation.
 add_executable(wheelset_validation_tests)

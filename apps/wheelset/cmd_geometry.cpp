@@ -41,11 +41,12 @@ struct GeometryOptions {
   std::string wheel = "s1002", wheel_left, wheel_right;
   std::string rail = "uic60-1in40", rail_left, rail_right;
   FileOptions wheel_file, rail_file;
-  double r0 = 0.46, r0_left = unset, r0_right = unset;
+  // The defaults of the default profiles (S1002 on UIC60): geometry::european, and the search's own.
+  double r0 = geometry::european.r0, r0_left = unset, r0_right = unset;
   double spacing = unset, clearance = unset;
-  double gauge = 1.435, gauge_depth = 0.014, rail_origin_y = unset;
+  double gauge = geometry::european.gauge, gauge_depth = geometry::european.gauge_depth, rail_origin_y = unset;
   std::string inclination;  // "1:40", "none", or radians; default: 1:40, none for pre-inclined built-in rails
-  double y_range = unset, y_min = unset, y_max = unset, step = 5e-5;
+  double y_range = unset, y_min = unset, y_max = unset, step = geometry::SearchOptions{}.step;
   double flange_angle_threshold = unset, two_point_tolerance = unset;
   bool no_yaw = false;
   std::vector<double> amplitudes;  // m
@@ -186,12 +187,13 @@ int run(GeometryOptions o) {
   if (!std::isnan(setup.clearance) && !std::isnan(setup.spacing))
     throw InputError("give either --flange-clearance or --flange-back-spacing, not both");
   if (!std::isnan(setup.clearance)) {
-    in.flange_back_spacing = std::isnan(setup.spacing) ? 1.36 : setup.spacing;
+    in.flange_back_spacing = std::isnan(setup.spacing) ? geometry::european.flange_back_spacing : setup.spacing;
     const auto c = geometry::spacing_for_clearance(in, require_positive(setup.clearance, "--flange-clearance", "m"), opt);
     in.flange_back_spacing = c.flange_back_spacing;
     j["flange_clearance_target"] = setup.clearance;
   } else {
-    in.flange_back_spacing = require_positive(std::isnan(setup.spacing) ? 1.36 : setup.spacing, "--flange-back-spacing", "m");
+    in.flange_back_spacing = require_positive(
+        std::isnan(setup.spacing) ? geometry::european.flange_back_spacing : setup.spacing, "--flange-back-spacing", "m");
   }
   const geometry::WheelsetTrack track(in);
   const auto t_table = std::chrono::steady_clock::now();
@@ -327,20 +329,22 @@ void register_geometry(CLI::App& app) {
   }
   c->add_option("--wheel-taping-line", o->wheel_file.taping_line, "wheel file: y of the taping line [file units]");
   c->add_option("--wheel-flange-back", o->wheel_file.flange_back, "wheel file: y of the flange back [file units]");
-  c->add_option("--r0", o->r0, "rolling radius at the taping lines [m] (default 0.46)");
+  c->add_option("--r0", o->r0, "rolling radius at the taping lines [m]")->capture_default_str();
   c->add_option("--r0-left", o->r0_left, "left wheel rolling radius [m]");
   c->add_option("--r0-right", o->r0_right, "right wheel rolling radius [m]");
-  c->add_option("--flange-back-spacing", o->spacing, "distance between the flange backs [m] (default 1.360)");
+  c->add_option("--flange-back-spacing", o->spacing,
+                fmt::format("distance between the flange backs [m] (default {})", geometry::european.flange_back_spacing));
   c->add_option("--flange-clearance", o->clearance, "instead: set the spacing to give this flange clearance [m]");
-  c->add_option("--gauge", o->gauge, "track gauge [m] (default 1.435)");
-  c->add_option("--gauge-depth", o->gauge_depth, "depth of the gauge points below the rail top [m] (default 0.014)");
+  c->add_option("--gauge", o->gauge, "track gauge [m]")->capture_default_str();
+  c->add_option("--gauge-depth", o->gauge_depth, "depth of the gauge points below the rail top [m]")
+      ->capture_default_str();
   c->add_option("--rail-origin-y", o->rail_origin_y, "place the rail profile origins at +-this [m] instead of by gauge");
   c->add_option("--inclination", o->inclination, "rail inclination: 1:40, 1:20, none, or radians (default 1:40; "
                                                  "none for the pre-inclined built-in rails)");
   c->add_option("--y-range", o->y_range, "table range +-y [m] (default 0.06, the table stops at the climb limit)");
   c->add_option("--y-min", o->y_min, "lower end of the table [m]");
   c->add_option("--y-max", o->y_max, "upper end of the table [m]");
-  c->add_option("--step", o->step, "table step [m] (default 5e-5)");
+  c->add_option("--step", o->step, "table step [m]")->capture_default_str();
   c->add_option("--flange-angle-threshold", o->flange_angle_threshold, "contact angle counted as flange contact "
                                                                        "[rad] (default 0.5236 = 30 deg)");
   c->add_option("--two-point-tolerance", o->two_point_tolerance, "gap below which a second contact touches [m] "

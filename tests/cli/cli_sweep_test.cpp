@@ -68,6 +68,11 @@ TEST(CliNumbers, AMalformedNumberOnEachCommandExitsTwoNamingTheFlagAndValue) {
       {"stability " + kCase + " --speeds 1:40:abc", "--speeds"},
       {"bifurcation " + kCase + " --down 30,x", "--down"},
       {"steady " + kCase + " --y-grid 0:0.001:1e10 --out /tmp/wheelset_never.csv", "--y-grid"},
+      {"steady " + kCase + " --y x", "--y"},
+      {"run " + kCase + " --set simulation.speed=x --out /tmp/wheelset_never", "simulation.speed"},
+      {"geometry --r0 x", "--r0"},
+      {"creep --xi x", "--xi"},
+      {"hertz --load 1e4 --A x --B 1", "--A"},
   };
   for (const Case& c : cases) {
     const auto r = run_cli(c.args);

@@ -93,7 +93,7 @@ TEST(WheelsetModel, FrictionlessWheelsetConservesEnergy) {
   EXPECT_LT(drift, 1e-6 * swing) << "energy drift " << drift << " J against a kinetic swing of " << swing << " J";
 }
 
-TEST(WheelsetModel, MirroredInitialConditionsGiveMirroredResponses) {
+TEST(WheelsetModelSlow, MirroredInitialConditionsGiveMirroredResponses) {
   const WheelsetModel m(table1(20), cone());
   const auto p = run(m, {0.004, 0, 0.001, 0, 0}, 1.0, 0.01);
   const auto n = run(m, {-0.004, 0, -0.001, 0, 0}, 1.0, 0.01);
@@ -116,7 +116,7 @@ double frequency_of(const std::vector<solve::Sample>& out) {
   return static_cast<double>(up.size() - 1) / (up.back() - up.front());
 }
 
-TEST(WheelsetModel, SmallTreadOscillationsHaveTheKlingelFrequency) {
+TEST(WheelsetModelSlow, SmallTreadOscillationsHaveTheKlingelFrequency) {
   // Klingel: f = V/(2 pi) sqrt(lambda_e/(a r0)) with the effective conicity lambda_e = lambda a/(a - lambda r0)
   // (docs/model.md §12.4, E5) = 1.9295 Hz at 30 m/s. Klingel ignores inertia, gravitational stiffness and spin creep;
   // the reference prototype's linearised full model gives 1.90 Hz (1.5% lower; docs/model.md §12.15). Tolerance: 3%.
@@ -133,7 +133,7 @@ TEST(WheelsetModel, SmallTreadOscillationsHaveTheKlingelFrequency) {
 namespace wheelset::dynamics {
 namespace {
 
-TEST(WheelsetModel, HalvingTheTolerancesChangesTheMotionByLessThanAMicrometre) {
+TEST(WheelsetModelSlow, HalvingTheTolerancesChangesTheMotionByLessThanAMicrometre) {
   const WheelsetModel m(table1(20), cone());
   const auto a = run(m, {0.004, 0, 0.001, 0, 0}, 1.0, 0.01, 1e-7);
   const auto b = run(m, {0.004, 0, 0.001, 0, 0}, 1.0, 0.01, 0.5e-7);
@@ -216,12 +216,12 @@ TEST(WheelsetModel, AnUnsolvedPerSideConstraintFailsTheEvaluation) {
   EXPECT_FALSE(e.converged);
 }
 
-TEST(WheelsetModel, FrictionlessWheelsetOnFlexibleRailsConservesEnergy) {
+TEST(WheelsetModelSlow, FrictionlessWheelsetOnFlexibleRailsConservesEnergy) {
   // The exact constraint of each wheel on its own rail: conserved to the integrator's tolerance (measured 1e-7).
   EXPECT_LT(flexible_energy_drift(cone()), 1e-6);
 }
 
-TEST(WheelsetModel, FlexibleRailsFromTheRigidConstraintNearlyConserveEnergy) {
+TEST(WheelsetModelSlow, FlexibleRailsFromTheRigidConstraintNearlyConserveEnergy) {
   // What a contact table gives: the per-side construction from the rigid constraint (combine_sides with the
   // rolling shift). Its gradients are off by up to 2e-4 (tests/dynamics/flexible_geometry_test.cpp), so the
   // normal forces do a little work: measured 2.0e-5 of the kinetic swing (with a fixed contact distance a instead
@@ -247,7 +247,7 @@ class ConeWithFalseJumps final : public GeometrySource {
   test::ConeOnKnifeEdges cone_{lambda, r0, a0};
 };
 
-TEST(WheelsetModel, CrossingAContactJumpOfASmoothConstraintChangesNothing) {
+TEST(WheelsetModelSlow, CrossingAContactJumpOfASmoothConstraintChangesNothing) {
   const WheelsetModel plain(table1(20), cone()), jumps(table1(20), std::make_shared<ConeWithFalseJumps>());
   solve::SimulationResult ra, rb;
   const auto a = run(plain, {0.004, 0, 0.001, 0, 0}, 1.0, 0.01, 1e-8, &ra);
@@ -261,7 +261,7 @@ TEST(WheelsetModel, CrossingAContactJumpOfASmoothConstraintChangesNothing) {
   EXPECT_LT(d, 1e-6);  // the integrator's restarts at the crossings change the error, not the motion
 }
 
-TEST(WheelsetModel, StiffFlexibleRailsApproachRigidRails) {
+TEST(WheelsetModelSlow, StiffFlexibleRailsApproachRigidRails) {
   ModelConfig c = table1(20);
   const WheelsetModel rigid(c, cone());
   c.rails.flexible = true;

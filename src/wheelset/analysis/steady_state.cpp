@@ -70,7 +70,7 @@ Problem::Problem(const WheelsetModel& m, const SteadyInput& input) : model(m), i
   if (two) {
     const dynamics::GeometryLimits lim = model.geometry().limits();
     yf = k == 0 ? lim.flange_onset_left : lim.flange_onset_right;
-    if (std::abs(yf) >= 1e8)
+    if (!std::isfinite(yf))
       throw InputError(fmt::format("the {} wheel's contact does not jump from tread to flange in this geometry: "
                                    "no two-point contact", to_string(core::side_of(k))));
     if (flex) {

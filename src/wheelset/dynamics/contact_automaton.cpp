@@ -61,8 +61,10 @@ void ContactAutomaton::witnesses(const double* x, bool ok, const Evaluation& e, 
   // Where each wheel's contact is on the contact geometry (flexible rails: see WheelsetModel::contact_position).
   const double pL = ok ? e.g.sample_y[0] : model_.contact_position(0, x);
   const double pR = ok ? e.g.sample_y[1] : model_.contact_position(1, x);
-  g[index(Witness::jump_left)] = single ? pL - lim_.flange_onset_left : 1.0;
-  g[index(Witness::jump_right)] = single ? lim_.flange_onset_right - pR : 1.0;
+  // (A wheel without a tread-to-flange jump never reaches one: -1, kept finite for the root search.)
+  const bool jumps[2] = {std::isfinite(lim_.flange_onset_left), std::isfinite(lim_.flange_onset_right)};
+  g[index(Witness::jump_left)] = !single ? 1.0 : jumps[0] ? pL - lim_.flange_onset_left : -1.0;
+  g[index(Witness::jump_right)] = !single ? 1.0 : jumps[1] ? lim_.flange_onset_right - pR : -1.0;
   g[index(Witness::climb_left)] = opt_.stop_on_climb ? pL - lim_.climb_left : -1.0;
   g[index(Witness::climb_right)] = opt_.stop_on_climb ? lim_.climb_right - pR : -1.0;
   g[index(Witness::tread_two_point)] = single ? 1.0 : (ok ? e.contact[2].N : memory_.N[2]) / W;

@@ -4,6 +4,7 @@
 // Implemented by the geometry layer's contact tables (table_geometry.hpp) and, in the tests, by exact
 // reference problems. Frames and signs: docs/conventions.md.
 
+#include <limits>
 #include <vector>
 
 namespace wheelset::dynamics {
@@ -57,11 +58,12 @@ RelativeConstraint combine_sides(const ConstraintGeometry& left, const Constrain
 
 /// Limits of the geometry that end or change the motion (events of the time integration).
 struct GeometryLimits {
-  double flange_onset_left = 1e9;    ///< y [m] (> 0) at which the left wheel's contact jumps from tread to flange
-                                     ///< (two-point contact); 1e9 when the flange is reached without a jump
-  double flange_onset_right = -1e9;  ///< y [m] (< 0) the same for the right wheel; -1e9 when there is no jump
-  double climb_left = 1e9;           ///< y [m] beyond which the left wheel is on its flange crown (climb)
-  double climb_right = -1e9;         ///< y [m] below which the right wheel is on its flange crown
+  static constexpr double none = std::numeric_limits<double>::infinity();  ///< (with its sign) no such limit
+  double flange_onset_left = none;    ///< y [m] (> 0) at which the left wheel's contact jumps from tread to flange
+                                      ///< (two-point contact); +none when the flange is reached without a jump
+  double flange_onset_right = -none;  ///< y [m] (< 0) the same for the right wheel; -none when there is no jump
+  double climb_left = none;           ///< y [m] beyond which the left wheel is on its flange crown (climb)
+  double climb_right = -none;         ///< y [m] below which the right wheel is on its flange crown
   double max_flange_angle_left = 0;  ///< maximum contact angle of the left flange [rad] (for the Nadal limit)
   double max_flange_angle_right = 0; ///< same for the right flange [rad]
   /// The other contact jumps (within the tread, or flange to flange) of each wheel, y [m]: crossed with a plastic

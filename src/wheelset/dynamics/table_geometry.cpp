@@ -28,8 +28,8 @@ TableGeometry::TableGeometry(std::shared_ptr<const geometry::ContactTable> table
     }
     return best;
   };
-  limits_.flange_onset_left = tread_to_flange_jump(0, 1e9);
-  limits_.flange_onset_right = tread_to_flange_jump(1, -1e9);
+  limits_.flange_onset_left = tread_to_flange_jump(0, GeometryLimits::none);
+  limits_.flange_onset_right = tread_to_flange_jump(1, -GeometryLimits::none);
   for (int side = 0; side < 2; ++side) {
     const double onset = side == 0 ? limits_.flange_onset_left : limits_.flange_onset_right;
     for (double yj : ev.side[static_cast<std::size_t>(side)].jump_y)

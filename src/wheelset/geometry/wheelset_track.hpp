@@ -27,6 +27,21 @@ using core::Side;
 using core::side_sign;
 using core::to_string;
 
+/// The placement defaults of the two families of profiles the tool ships: the only place these numbers live (the
+/// structs below take the European ones, a case file the North American ones of the paper, docs/cases.md).
+struct SetupDefaults {
+  double r0;                   ///< rolling radius at the taping line [m]
+  double flange_back_spacing;  ///< distance between the flange backs [m]
+  double gauge;                ///< track gauge [m]
+  double gauge_depth;          ///< depth of the gauge points below the rail top [m]
+};
+/// S1002 wheels on UIC60 rails: 920 mm wheels, 1360 mm between the flange backs, gauge 1435 mm measured 14 mm
+/// below the rail top (EN 13848-1).
+inline constexpr SetupDefaults european{0.46, 1.360, 1.435, 0.014};
+/// AAR wheels on AREMA rails, as in Haque et al. (1996): r0 0.42 m (their Table 1), 53 in between the flange backs
+/// (AAR wheel mounting), gauge 56.5 in measured 5/8 in below the top of rail (49 CFR 213.53); data/facts/.
+inline constexpr SetupDefaults north_american{0.42, 1.3462, 1.4351, 0.015875};
+
 /// How the rails are placed laterally.
 struct RailPlacement {
   enum class Mode {
@@ -34,8 +49,8 @@ struct RailPlacement {
     origin,  ///< the rail profile's origin (t = 0, after inclination) at +-origin_y (knife edges, pre-placed files)
   };
   Mode mode = Mode::gauge;
-  double gauge = 1.435;        ///< track gauge [m], > 0
-  double gauge_depth = 0.014;  ///< depth of the gauge points below the rail top [m], > 0
+  double gauge = european.gauge;              ///< track gauge [m], > 0
+  double gauge_depth = european.gauge_depth;  ///< depth of the gauge points below the rail top [m], > 0
   double origin_y = 0.75;      ///< origin mode: lateral distance of each rail origin from the centreline [m]
 };
 
@@ -43,8 +58,8 @@ struct RailPlacement {
 struct SetupInput {
   std::array<profile::Profile, 2> wheel;  ///< [left, right] wheel profiles (canonical frames; may differ)
   std::array<profile::Profile, 2> rail;   ///< [left, right] rail profiles (upright or pre-inclined)
-  std::array<double, 2> r0{0.46, 0.46};   ///< rolling radius at each wheel's taping line [m], > 0
-  double flange_back_spacing = 1.360;     ///< distance between the flange back faces [m], > 0
+  std::array<double, 2> r0{european.r0, european.r0};     ///< rolling radius at each wheel's taping line [m], > 0
+  double flange_back_spacing = european.flange_back_spacing;  ///< distance between the flange back faces [m], > 0
   double inclination = 0.024994793618920; ///< rail inclination towards the centre [rad] (atan(1/40)), |.| < 0.2
   RailPlacement placement;
 };

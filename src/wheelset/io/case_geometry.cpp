@@ -97,10 +97,12 @@ GeometryDescription read_geometry_description(Section& s, const ProfileLookup& l
   d.rail_names = {s.string("rail_left", rail), s.string("rail_right", rail)};
   in.rail[0] = rail_profile(s, s.has("rail_left") ? "rail_left" : "rail", d.rail_names[0], lookup);
   in.rail[1] = rail_profile(s, s.has("rail_right") ? "rail_right" : "rail", d.rail_names[1], lookup);
-  const double r0 = s.positive("r0", "m", 0.42);
+  // The North American defaults: the section's default profiles are the paper's AAR wheel on AREMA rail.
+  const geometry::SetupDefaults& na = geometry::north_american;
+  const double r0 = s.positive("r0", "m", na.r0);
   in.r0 = {s.positive("r0_left", "m", r0), s.positive("r0_right", "m", r0)};
-  in.placement.gauge = s.positive("gauge", "m", 1.4351);
-  in.placement.gauge_depth = s.positive("gauge_depth", "m", 0.015875);
+  in.placement.gauge = s.positive("gauge", "m", na.gauge);
+  in.placement.gauge_depth = s.positive("gauge_depth", "m", na.gauge_depth);
   // Rails drawn already inclined (uic60-1in40, en15302-a) are not inclined again unless the key says so.
   const bool drawn_inclined = builtin_rail_inclined(d.rail_names[0]) && builtin_rail_inclined(d.rail_names[1]);
   in.inclination = s.in_range("inclination", "rad", -0.2, 0.2, drawn_inclined ? 0.0 : std::atan(1.0 / 40));
@@ -108,7 +110,7 @@ GeometryDescription read_geometry_description(Section& s, const ProfileLookup& l
   const double y_range = s.positive("y_range", "m", 0.03);
   opt.y_min = -y_range;
   opt.y_max = y_range;
-  opt.step = s.in_range("step", "m", 1e-6, 1e-3, 5e-5);
+  opt.step = s.in_range("step", "m", 1e-6, 1e-3, opt.step);
   opt.two_point_tolerance = s.positive("two_point_tolerance", "m", opt.two_point_tolerance);
   opt.flange_angle_threshold = s.in_range("flange_angle_threshold", "rad", 0.1, 1.4, opt.flange_angle_threshold);
   const bool by_clearance = s.has("flange_clearance");
@@ -117,7 +119,7 @@ GeometryDescription read_geometry_description(Section& s, const ProfileLookup& l
   if (by_clearance)
     d.flange_clearance = s.positive("flange_clearance", "m");  // the solve starts from the SetupInput default
   else
-    in.flange_back_spacing = s.positive("flange_back_spacing", "m", 1.3462);
+    in.flange_back_spacing = s.positive("flange_back_spacing", "m", na.flange_back_spacing);
   return d;
 }
 
