@@ -91,3 +91,31 @@ TEST(CaseFile, MissingSpeedIsRequiredAndOverridesApply) {
 
 }  // namespace
 }  // namespace wheelset::io
+
+namespace wheelset::io {
+namespace {
+
+TEST(CaseFile, TheReaderDescribesAndBuildCaseBuildsTheGeometry) {
+  // read_case_description reads every key (profiles included) but builds no table; build_case builds the one
+  // geometry the description gives, with the flange-back spacing solved for the flange clearance.
+  const auto dir = test::temp_dir("case_description");
+  const auto p = dir / "case.toml";
+  std::ofstream(p) << replace(kGood, "flange_back_spacing = 1.3462", "flange_clearance = 0.008");
+  const CaseDescription d = read_case_description(p);
+  ASSERT_TRUE(d.geometry.flange_clearance.has_value());
+  EXPECT_EQ(*d.geometry.flange_clearance, 0.008);
+  EXPECT_EQ(d.geometry.wheel_names[0], "aar-1in20");
+  EXPECT_EQ(d.geometry.setup.r0[0], 0.42);
+  EXPECT_EQ(d.model.speed, 30.0);
+  const Case c = build_case(d);
+  ASSERT_NE(c.geometry, nullptr);
+  // The built table: each wheel's contact jumps to its flange at the 8 mm clearance (the spacing's solve tolerance
+  // is far below 1 um).
+  const dynamics::GeometryLimits lim = c.geometry->limits();
+  EXPECT_NEAR(lim.flange_onset_left, 0.008, 1e-6);
+  EXPECT_NEAR(lim.flange_onset_right, -0.008, 1e-6);
+  EXPECT_EQ(c.model.speed, d.model.speed);
+}
+
+}  // namespace
+}  // namespace wheelset::io

@@ -131,11 +131,11 @@ Section required(Section& root, const char* name) {
 
 }  // namespace
 
-Case read_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+CaseDescription read_case_description(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   toml::table t = parse_toml_file(file);
   for (const auto& o : overrides) apply_override(t, o);
   Section root(t, "", file.string());
-  Case c;
+  CaseDescription c;
   c.file = file;
   if (auto s = root.table("case")) {
     c.title = s->string("title", "");
@@ -148,12 +148,24 @@ Case read_case(const std::filesystem::path& file, const std::vector<std::string>
   if (auto s = root.table("rails")) read_rails(*s, c.model.rails);
   if (auto s = root.table("track")) c.track = read_track(*s);
   Section g = required(root, "geometry");
-  c.geometry = read_geometry(g, c.model.contact.elastic);
+  c.geometry = read_geometry_description(g);
+  g.finish();
   Section sim = required(root, "simulation");
   read_simulation(sim, c.model.speed, c.simulation, c.model.rails.flexible ? 9 : 5);
   if (auto s = root.table("initial")) read_initial(*s, c.initial);
   root.finish();
   return c;
+}
+
+Case build_case(CaseDescription d) {
+  Case c{std::move(d.file), std::move(d.title), std::move(d.model), nullptr, std::move(d.track),
+         std::move(d.simulation), d.initial};
+  c.geometry = build_geometry(std::move(d.geometry), c.model.contact.elastic);
+  return c;
+}
+
+Case read_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  return build_case(read_case_description(file, overrides));
 }
 
 }  // namespace wheelset::io

@@ -9,28 +9,48 @@
 
 #include "wheelset/dynamics/geometry_source.hpp"
 #include "wheelset/dynamics/model.hpp"
+#include "wheelset/io/case_geometry.hpp"
 #include "wheelset/solve/simulate.hpp"
 #include "wheelset/track/track.hpp"
 
 namespace wheelset::io {
 
+/// A case file as read: every struct filled (the structs hold the defaults; the reader keeps none of its own), the
+/// geometry as a description (profiles read, no table built yet).
+struct CaseDescription {
+  std::filesystem::path file;           ///< the case file
+  std::string title;                    ///< [case] title
+  dynamics::ModelConfig model;          ///< [wheelset], [contact], [loads], [suspension], [rails], simulation.speed
+  GeometryDescription geometry;         ///< [geometry]
+  track::Track track;                   ///< [track]
+  solve::SimulationOptions simulation;  ///< [simulation]
+  solve::InitialState initial;          ///< [initial]
+};
+
+/// A case ready to run: the description's structs and the contact geometry built from it.
 struct Case {
-  std::filesystem::path file;                              ///< the case file
-  std::string title;                                       ///< [case] title
-  dynamics::ModelConfig model;                             ///< [wheelset], [contact], [loads], [suspension], [rails], simulation.speed
-  std::shared_ptr<const dynamics::GeometrySource> geometry;  ///< [geometry]
-  track::Track track;                                      ///< [track]
-  solve::SimulationOptions simulation;                     ///< [simulation]
-  solve::InitialState initial;                             ///< [initial]
+  std::filesystem::path file;
+  std::string title;
+  dynamics::ModelConfig model;
+  std::shared_ptr<const dynamics::GeometrySource> geometry;  ///< the contact table of [geometry]
+  track::Track track;
+  solve::SimulationOptions simulation;
+  solve::InitialState initial;
 };
 
 /// Reads a case file and applies the overrides ("dotted.key=value", TOML syntax) first.
 /// Throws InputError (with file:line:col and key) for any invalid or unknown entry, IoError if unreadable.
+CaseDescription read_case_description(const std::filesystem::path& file,
+                                      const std::vector<std::string>& overrides = {});
+
+/// The one place that builds what a case describes: the contact geometry (the table file read, or the table
+/// computed from the profiles, with the flange-back spacing solved for a given flange clearance first).
+Case build_case(CaseDescription d);
+
+/// read_case_description, then build_case.
 Case read_case(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
-class Section;
-/// Builds the contact geometry from a case file's [geometry] section (io/case_geometry.cpp).
-/// `elastic` gives the Hertz contact modulus for the ellipses.
-std::shared_ptr<const dynamics::GeometrySource> read_geometry(Section& geometry, const contact::Elastic& elastic);
+/// The contact geometry of a [geometry] description; `elastic` gives the Hertz contact modulus for the ellipses.
+std::shared_ptr<const dynamics::GeometrySource> build_geometry(GeometryDescription d, const contact::Elastic& elastic);
 
 }  // namespace wheelset::io

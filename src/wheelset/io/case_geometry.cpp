@@ -123,17 +123,14 @@ GeometryDescription read_geometry_description(Section& s, const ProfileLookup& l
   return d;
 }
 
-std::shared_ptr<const dynamics::GeometrySource> read_geometry(Section& s, const contact::Elastic& elastic) {
-  GeometryDescription d = read_geometry_description(s);
+std::shared_ptr<const dynamics::GeometrySource> build_geometry(GeometryDescription d, const contact::Elastic& elastic) {
   if (!d.table.empty()) {
-    s.finish();
     auto table = std::make_shared<const geometry::ContactTable>(geometry::ContactTable::read_csv(d.table));
     return std::make_shared<dynamics::TableGeometry>(table, elastic);
   }
   if (d.flange_clearance)
     d.setup.flange_back_spacing =
         geometry::spacing_for_clearance(d.setup, *d.flange_clearance, d.search).flange_back_spacing;
-  s.finish();
   const geometry::WheelsetTrack track(std::move(d.setup));
   auto table = std::make_shared<const geometry::ContactTable>(geometry::build_contact_table(track, d.search));
   return std::make_shared<dynamics::TableGeometry>(table, elastic);

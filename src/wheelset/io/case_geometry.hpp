@@ -1,6 +1,6 @@
 #pragma once
 // The [geometry] section of a case file (keys, units and defaults: docs/cases.md), parsed in one place for every
-// command: read_geometry (io/case_file.hpp) builds the dynamics' contact table from it, `wheelset geometry --case`
+// command: build_geometry (io/case_file.hpp) builds the dynamics' contact table from it, `wheelset geometry --case`
 // its table, conicity and figures.
 
 #include <array>
