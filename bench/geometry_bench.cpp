@@ -6,7 +6,7 @@
 
 #include "wheelset/geometry/contact_search.hpp"
 #include "wheelset/profile/parametric.hpp"
-#include "wheelset/profile/read.hpp"
+#include "wheelset/io/profile_file.hpp"
 
 namespace {
 
@@ -14,7 +14,7 @@ using namespace wheelset;
 
 geometry::SetupInput s1002_uic60() {
   geometry::SetupInput in;
-  const auto rail = profile::read_profile(WHEELSET_DATA_DIR "/profiles/rail_UIC60_MBench_v3_canted_1in40.txt");
+  const auto rail = io::read_profile(WHEELSET_DATA_DIR "/profiles/rail_UIC60_MBench_v3_canted_1in40.txt");
   in.wheel = {profile::s1002_wheel(), profile::s1002_wheel()};
   in.rail = {rail, rail};
   in.r0 = {0.46, 0.46};

@@ -18,11 +18,12 @@
 #include "wheelset/geometry/conicity.hpp"
 #include "wheelset/geometry/contact_search.hpp"
 #include "wheelset/geometry/side_table.hpp"
+#include "wheelset/io/contact_table_file.hpp"
 #include "wheelset/core/atomic_file.hpp"
 #include "wheelset/io/case_geometry.hpp"
 #include "wheelset/io/toml_reader.hpp"
 #include "wheelset/profile/parametric.hpp"
-#include "wheelset/profile/read.hpp"
+#include "wheelset/io/profile_file.hpp"
 
 namespace wheelset::cli {
 namespace {
@@ -56,8 +57,8 @@ struct GeometryOptions {
 };
 
 
-profile::ReadOptions read_options(const FileOptions& f, profile::ProfileKind kind) {
-  profile::ReadOptions o;
+io::ProfileReadOptions read_options(const FileOptions& f, profile::ProfileKind kind) {
+  io::ProfileReadOptions o;
   o.kind = kind;
   if (!f.units.empty()) o.units = f.units;
   if (!f.z.empty()) o.z_up = f.z == "up";
@@ -72,7 +73,7 @@ profile::Profile wheel_profile(const std::string& v, const FileOptions& f) {
   if (!std::filesystem::exists(v))
     throw InputError(fmt::format("wheel '{}': neither a built-in wheel ({}) nor an existing file", v,
                                  io::builtin_wheel_names()));
-  return profile::read_profile(v, read_options(f, profile::ProfileKind::wheel));
+  return io::read_profile(v, read_options(f, profile::ProfileKind::wheel));
 }
 
 profile::Profile rail_profile(const std::string& v, const FileOptions& f) {
@@ -80,7 +81,7 @@ profile::Profile rail_profile(const std::string& v, const FileOptions& f) {
   if (!std::filesystem::exists(v))
     throw InputError(fmt::format("rail '{}': neither a built-in rail ({}) nor an existing file", v,
                                  io::builtin_rail_names()));
-  return profile::read_profile(v, read_options(f, profile::ProfileKind::rail));
+  return io::read_profile(v, read_options(f, profile::ProfileKind::rail));
 }
 
 double parse_inclination(const std::string& s) {
@@ -236,7 +237,7 @@ int run(GeometryOptions o) {
 
   // Outputs.
   const std::filesystem::path dir(o.out);
-  table.write_csv(dir / "contact_table.csv");
+  io::write_contact_table(table, dir / "contact_table.csv");
   core::write_file_atomic(dir / "conicity.csv", con_csv);
   std::string prof = "# profiles for the figures: wheels in their local frame (t from the taping line, field side +, z "
                      "up from the taping-line level); rails in the track frame (y left, z up, rail top at 0)\n"

@@ -6,6 +6,7 @@
 
 #include "geometry_fixtures.hpp"
 #include "wheelset/core/error.hpp"
+#include "wheelset/io/contact_table_file.hpp"
 
 namespace wheelset::test {
 namespace {
@@ -100,8 +101,8 @@ TEST(ContactTable, CsvRoundTripReproducesTheTable) {
   const auto& table = s1002_table();
   const auto dir = temp_dir("contact_table_csv");
   const auto path = dir / "table.csv";
-  table.write_csv(path);
-  const auto back = geometry::ContactTable::read_csv(path);
+  io::write_contact_table(table, path);
+  const auto back = io::read_contact_table(path);
   EXPECT_EQ(back.branch_count(), table.branch_count());
   EXPECT_EQ(back.size(), table.size());
   for (double y : {-0.0111, -0.0049, 0.0002, 0.0048481, 0.0077}) {
@@ -133,7 +134,7 @@ TEST(ContactTable, MinimalCsvFromElsewhereIsAccepted) {
           << ",0.05,0.05," << 0.75 - y << "," << 0.75 + y << "\n";
     }
   }
-  const auto t = geometry::ContactTable::read_csv(path);
+  const auto t = io::read_contact_table(path);
   EXPECT_NEAR(t.at(0.0031).z_yy, 0.14, 1e-9);
   EXPECT_NEAR(t.at(0.0031).phi_y, 0.0688, 1e-9);
   EXPECT_NEAR(t.delta_r(0.004), 0.0004, 1e-12);
@@ -148,7 +149,7 @@ TEST(ContactTable, BadCsvNamesFileLineAndColumn) {
     out << "y,z,phi,r_L,r_R,delta_L,delta_R,a_L\n0,0,0,0.46,0.46,0.05,0.05,0.75\n";
   }
   try {
-    (void)geometry::ContactTable::read_csv(path);
+    (void)io::read_contact_table(path);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("a_R"), std::string::npos) << e.what();
@@ -160,7 +161,7 @@ TEST(ContactTable, BadCsvNamesFileLineAndColumn) {
            "0.05,0.75,0.75\n";
   }
   try {
-    (void)geometry::ContactTable::read_csv(path);
+    (void)io::read_contact_table(path);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(":3:"), std::string::npos) << e.what();

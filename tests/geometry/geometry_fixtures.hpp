@@ -5,7 +5,7 @@
 
 #include "wheelset/geometry/contact_search.hpp"
 #include "wheelset/profile/parametric.hpp"
-#include "wheelset/profile/read.hpp"
+#include "wheelset/io/profile_file.hpp"
 #include "test_util.hpp"
 
 namespace wheelset::test {
@@ -29,7 +29,7 @@ inline geometry::SetupInput cone_on_knife_edges(double taper = 0.05, double a = 
 /// flange-back spacing 1360 mm, r0 = 0.46 m.
 inline geometry::SetupInput s1002_on_uic60() {
   geometry::SetupInput in;
-  const auto rail = profile::read_profile(data_path("profiles/rail_UIC60_MBench_v3_canted_1in40.txt"));
+  const auto rail = io::read_profile(data_path("profiles/rail_UIC60_MBench_v3_canted_1in40.txt"));
   for (int i = 0; i < 2; ++i) {
     in.wheel[i] = profile::s1002_wheel();
     in.rail[i] = rail;

@@ -9,7 +9,7 @@
 #include "test_util.hpp"
 #include "wheelset/core/error.hpp"
 #include "wheelset/profile/parametric.hpp"
-#include "wheelset/profile/read.hpp"
+#include "wheelset/io/profile_file.hpp"
 
 namespace wheelset::test {
 namespace {
@@ -37,7 +37,7 @@ TEST(S1002, ParametricCurveMatchesThePublishedFormula) {
 
 TEST(S1002, FileReadAsItIsMatchesTheParametricCurve) {
   // The shipped file (evaluated every 0.1 mm from the formula, z down, flange at -y) read with its header.
-  const auto f = profile::read_profile(data_path("profiles/wheel_S1002.txt"));
+  const auto f = io::read_profile(data_path("profiles/wheel_S1002.txt"));
   const auto w = profile::s1002_wheel();
   EXPECT_EQ(f.kind(), profile::ProfileKind::wheel);
   EXPECT_NEAR(f.flange_back(), -0.070, 1e-12);
@@ -135,11 +135,11 @@ TEST(Readers, ReadsTheSharedDataFilesWithOptions) {
       out << y << " " << 300.0 - std::sqrt(300.0 * 300.0 - y * y) << "\n";
     }
   }
-  profile::ReadOptions o;
+  io::ProfileReadOptions o;
   o.kind = profile::ProfileKind::rail;
   o.z_up = false;
   o.inside = +1;
-  const auto p = profile::read_profile(path, o);
+  const auto p = io::read_profile(path, o);
   EXPECT_NEAR(p.curve().eval(0).f, 0.0, 1e-9);
   EXPECT_NEAR(p.curvature(0.0), 1 / 0.3, 2e-3);
   EXPECT_NEAR(p.curve().t_min(), -0.030, 1e-12);
@@ -157,9 +157,9 @@ TEST(Readers, SimpackWheelFileGivesTheSameProfileAsTheTextFile) {
     for (double S = 60; S >= -69.9; S -= 0.2) out << -S << " " << profile::s1002_formula_mm(S) << "\n";
     out << "  point.end\nspline.end\n";
   }
-  profile::ReadOptions o;
+  io::ProfileReadOptions o;
   o.flange_back = -70;  // not stored in SIMPACK files (file units, after mirroring)
-  const auto p = profile::read_profile(path, o);
+  const auto p = io::read_profile(path, o);
   const auto w = profile::s1002_wheel();
   EXPECT_EQ(p.kind(), profile::ProfileKind::wheel);
   // Points 0.2 mm apart: the spline error at the curvature jumps grows as h^2 (4 x the 0.1 mm case).
@@ -175,11 +175,11 @@ TEST(Readers, MiniProfNeedsAnExplicitOrientation) {
     out << "Filename=rail.ban\nXYPoints=61\nColumnDef=X,Y\n\n";
     for (int k = -30; k <= 30; ++k) out << (k == 0 ? "\"" : " ") << -k << "\t" << 300.0 - std::sqrt(90000.0 - k * k) << "\n";
   }
-  EXPECT_NE(error_of([&] { (void)profile::read_profile(path); }).find("MiniProf"), std::string::npos);
-  profile::ReadOptions o;
+  EXPECT_NE(error_of([&] { (void)io::read_profile(path); }).find("MiniProf"), std::string::npos);
+  io::ProfileReadOptions o;
   o.z_up = false;
   o.inside = +1;
-  const auto p = profile::read_profile(path, o);
+  const auto p = io::read_profile(path, o);
   EXPECT_EQ(p.kind(), profile::ProfileKind::rail);
   EXPECT_NEAR(p.curvature(0.0), 1 / 0.3, 2e-3);
   std::filesystem::remove_all(dir);
@@ -188,8 +188,8 @@ TEST(Readers, MiniProfNeedsAnExplicitOrientation) {
 TEST(Readers, WrittenProfileReadsBack) {
   const auto dir = temp_dir("profile_write");
   const auto w = profile::aar_1in20_wheel();
-  profile::write_profile(dir / "aar.txt", w, {"AAR 1:20 reconstruction", "licence: MIT"}, 5e-5);
-  const auto back = profile::read_profile(dir / "aar.txt");
+  io::write_profile(dir / "aar.txt", w, {"AAR 1:20 reconstruction", "licence: MIT"}, 5e-5);
+  const auto back = io::read_profile(dir / "aar.txt");
   EXPECT_EQ(back.kind(), profile::ProfileKind::wheel);
   EXPECT_NEAR(back.flange_back(), w.flange_back(), 1e-9);
   for (double t = -0.065; t < 0.07; t += 0.0007) EXPECT_NEAR(back.curve().eval(t).f, w.curve().eval(t).f, 2e-6) << t;
@@ -215,14 +215,14 @@ class BadProfileFile : public ::testing::Test {
 
 TEST_F(BadProfileFile, TooFewPoints) {
   const auto p = write("few.txt", rail_points(5));
-  const auto e = error_of([&] { (void)profile::read_profile(p); });
+  const auto e = error_of([&] { (void)io::read_profile(p); });
   EXPECT_NE(e.find("few.txt"), std::string::npos) << e;
   EXPECT_NE(e.find("at least 10 points"), std::string::npos) << e;
 }
 
 TEST_F(BadProfileFile, NonNumericLineNamesFileAndLine) {
   const auto p = write("text.txt", rail_points() + "12 abc\n");
-  const auto e = error_of([&] { (void)profile::read_profile(p); });
+  const auto e = error_of([&] { (void)io::read_profile(p); });
   EXPECT_NE(e.find("text.txt:22"), std::string::npos) << e;
   EXPECT_NE(e.find("12 abc"), std::string::npos) << e;
 }
@@ -230,7 +230,7 @@ TEST_F(BadProfileFile, NonNumericLineNamesFileAndLine) {
 TEST_F(BadProfileFile, DuplicatePoint) {
   std::string s = rail_points();
   s += "30 0\n";  // same as the last point
-  const auto e = error_of([&] { (void)profile::read_profile(write("dup.txt", s)); });
+  const auto e = error_of([&] { (void)io::read_profile(write("dup.txt", s)); });
   EXPECT_NE(e.find("dup.txt:22"), std::string::npos) << e;
   EXPECT_NE(e.find("duplicate"), std::string::npos) << e;
 }
@@ -238,7 +238,7 @@ TEST_F(BadProfileFile, DuplicatePoint) {
 TEST_F(BadProfileFile, PointsOutOfOrder) {
   std::string s = "#@ kind = rail\n";
   for (int k = 0; k < 20; ++k) s += std::to_string(k == 7 ? 100.0 : -30 + 3.0 * k) + " 0\n";  // a stray point
-  const auto e = error_of([&] { (void)profile::read_profile(write("order.txt", s)); });
+  const auto e = error_of([&] { (void)io::read_profile(write("order.txt", s)); });
   EXPECT_NE(e.find("order.txt:"), std::string::npos) << e;
   EXPECT_NE(e.find("not in order"), std::string::npos) << e;
 }
@@ -249,7 +249,7 @@ TEST_F(BadProfileFile, SelfIntersection) {
   const double pts[][2] = {{0, 0}, {10, 0}, {20, 0}, {30, 0}, {40, 0}, {50, 0}, {50, 10}, {25, 10}, {25, -10},
                            {15, -10}, {5, -10}};
   for (const auto& q : pts) s += std::to_string(q[0]) + " " + std::to_string(q[1]) + "\n";
-  const auto e = error_of([&] { (void)profile::read_profile(write("cross.txt", s)); });
+  const auto e = error_of([&] { (void)io::read_profile(write("cross.txt", s)); });
   EXPECT_NE(e.find("intersects itself"), std::string::npos) << e;
   EXPECT_NE(e.find("cross.txt:"), std::string::npos) << e;
 }
@@ -257,7 +257,7 @@ TEST_F(BadProfileFile, SelfIntersection) {
 TEST_F(BadProfileFile, WrongUnitsAreCaughtByTheWidth) {
   std::string s = "#@ kind = rail\n#@ units = mm\n";
   for (int k = 0; k < 20; ++k) s += std::to_string(-0.03 + 0.06 * k / 19) + " 0\n";  // metres written as mm
-  const auto e = error_of([&] { (void)profile::read_profile(write("units.txt", s)); });
+  const auto e = error_of([&] { (void)io::read_profile(write("units.txt", s)); });
   EXPECT_NE(e.find("wide"), std::string::npos) << e;
   EXPECT_NE(e.find("units"), std::string::npos) << e;
 }
@@ -265,16 +265,16 @@ TEST_F(BadProfileFile, WrongUnitsAreCaughtByTheWidth) {
 TEST_F(BadProfileFile, WheelWithoutFlange) {
   std::string s = "#@ kind = wheel\n#@ flange_back = -70\n#@ taping_line = 0\n";
   for (int k = 0; k <= 26; ++k) s += std::to_string(-70 + 5.0 * k) + " " + std::to_string(0.05 * (-70 + 5.0 * k)) + "\n";
-  const auto e = error_of([&] { (void)profile::read_profile(write("noflange.txt", s)); });
+  const auto e = error_of([&] { (void)io::read_profile(write("noflange.txt", s)); });
   EXPECT_NE(e.find("noflange.txt"), std::string::npos) << e;
   EXPECT_NE(e.find("no flange"), std::string::npos) << e;
   // ... which is fine when declared flangeless.
   s.insert(0, "#@ flange = none\n");
-  EXPECT_NO_THROW((void)profile::read_profile(write("cone.txt", s)));
+  EXPECT_NO_THROW((void)io::read_profile(write("cone.txt", s)));
 }
 
 TEST_F(BadProfileFile, BadHeaderValueNamesTheKey) {
-  const auto e = error_of([&] { (void)profile::read_profile(write("hdr.txt", "#@ z = sideways\n" + rail_points())); });
+  const auto e = error_of([&] { (void)io::read_profile(write("hdr.txt", "#@ z = sideways\n" + rail_points())); });
   EXPECT_NE(e.find("hdr.txt:1"), std::string::npos) << e;
   EXPECT_NE(e.find("'z'"), std::string::npos) << e;
 }
@@ -282,7 +282,7 @@ TEST_F(BadProfileFile, BadHeaderValueNamesTheKey) {
 TEST_F(BadProfileFile, UnknownKindIsAsked) {
   std::string s;
   for (int k = 0; k < 20; ++k) s += std::to_string(-30 + 3.0 * k) + " 0\n";
-  const auto e = error_of([&] { (void)profile::read_profile(write("kind.txt", s)); });
+  const auto e = error_of([&] { (void)io::read_profile(write("kind.txt", s)); });
   EXPECT_NE(e.find("wheel or a rail"), std::string::npos) << e;
 }
 

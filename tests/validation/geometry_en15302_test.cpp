@@ -30,7 +30,7 @@
 
 #include "wheelset/geometry/conicity.hpp"
 #include "wheelset/geometry/side_table.hpp"
-#include "wheelset/profile/read.hpp"
+#include "wheelset/io/profile_file.hpp"
 
 namespace wheelset::test {
 namespace {
@@ -74,9 +74,9 @@ struct Sides {
 
 Sides side_tables(const Case& c) {
   geometry::SetupInput in;
-  const auto rail = profile::read_profile(profile_dir() / "rail_EN15302_refA.txt");
-  in.wheel[0] = profile::read_profile(profile_dir() / fmt::format("wheel_EN15302_ref{}.txt", c.left));
-  in.wheel[1] = profile::read_profile(profile_dir() / fmt::format("wheel_EN15302_ref{}.txt", c.right));
+  const auto rail = io::read_profile(profile_dir() / "rail_EN15302_refA.txt");
+  in.wheel[0] = io::read_profile(profile_dir() / fmt::format("wheel_EN15302_ref{}.txt", c.left));
+  in.wheel[1] = io::read_profile(profile_dir() / fmt::format("wheel_EN15302_ref{}.txt", c.right));
   in.rail = {rail, rail};
   in.r0 = {c.r0_left, 0.46};
   in.flange_back_spacing = 1.360;

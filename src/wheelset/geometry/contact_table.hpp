@@ -42,7 +42,7 @@
 // SideTable (side_table.hpp): one wheel on one rail versus the relative displacement u_i = y - y_rail_i, combined by
 // solve_flexible() into z, phi and their partial derivatives (docs/model.md §12.5 option b).
 //
-// CSV: write_csv()/read_csv(), columns and units in contact_table_csv_columns() and docs/geometry.md.
+// CSV: io/contact_table_file.hpp, columns and units in docs/geometry.md.
 
 #include <array>
 #include <cstdint>
@@ -172,12 +172,6 @@ class ContactTable {
   /// Rolling-radius difference r_L - r_R of the active contacts at y [m].
   double delta_r(double y) const;
 
-  /// Writes the table (every tabulated point, both limits at a jump) as CSV with a '#' header; throws IoError.
-  void write_csv(const std::filesystem::path& path) const;
-  /// Reads a table written by write_csv() or computed elsewhere (required and optional columns in
-  /// contact_table_csv_columns()); throws InputError naming the file, line and column.
-  static ContactTable read_csv(const std::filesystem::path& path);
-
  private:
   std::vector<std::vector<TablePoint>> branches_;
   std::vector<core::CubicSpline> z2_, phi2_;  // per branch: z_psipsi(y), phi_psipsi(y)
@@ -185,9 +179,5 @@ class ContactTable {
   TableInfo info_;
   double y_min_ = 0, y_max_ = 0;
 };
-
-/// Column names, units and meaning of the CSV format, one "name [unit]: meaning" per entry; entries marked
-/// "(required)" must be present in a file given to read_csv().
-std::vector<std::string> contact_table_csv_columns();
 
 }  // namespace wheelset::geometry

@@ -10,9 +10,10 @@
 #include "wheelset/dynamics/table_geometry.hpp"
 #include "wheelset/geometry/contact_search.hpp"
 #include "wheelset/io/case_file.hpp"
+#include "wheelset/io/contact_table_file.hpp"
 #include "wheelset/io/toml_reader.hpp"
 #include "wheelset/profile/parametric.hpp"
-#include "wheelset/profile/read.hpp"
+#include "wheelset/io/profile_file.hpp"
 
 namespace wheelset::io {
 namespace {
@@ -26,9 +27,9 @@ profile::Profile wheel_profile(Section& s, const std::string& key, const std::st
   const std::filesystem::path p = s.file_path(key);
   if (!std::filesystem::exists(p))
     s.fail(key, fmt::format("= \"{}\": neither a built-in wheel ({}) nor an existing file", value, builtin_wheel_names()));
-  profile::ReadOptions o = l.wheel_file;
+  io::ProfileReadOptions o = l.wheel_file;
   o.kind = profile::ProfileKind::wheel;
-  return profile::read_profile(p, o);
+  return io::read_profile(p, o);
 }
 
 profile::Profile rail_profile(Section& s, const std::string& key, const std::string& value, const ProfileLookup& l) {
@@ -36,9 +37,9 @@ profile::Profile rail_profile(Section& s, const std::string& key, const std::str
   const std::filesystem::path p = s.file_path(key);
   if (!std::filesystem::exists(p))
     s.fail(key, fmt::format("= \"{}\": neither a built-in rail ({}) nor an existing file", value, builtin_rail_names()));
-  profile::ReadOptions o = l.rail_file;
+  io::ProfileReadOptions o = l.rail_file;
   o.kind = profile::ProfileKind::rail;
-  return profile::read_profile(p, o);
+  return io::read_profile(p, o);
 }
 
 std::string profile_file(const std::string& name) { return std::string(WHEELSET_DATA_DIR) + "/profiles/" + name; }
@@ -64,7 +65,7 @@ std::optional<profile::Profile> builtin_wheel(const std::string& name) {
     return profile::cone_wheel(taper);
   }
   if (name.size() == 9 && name.rfind("en15302-", 0) == 0 && std::string("abhi").find(name[8]) != std::string::npos)
-    return profile::read_profile(profile_file(fmt::format(
+    return io::read_profile(profile_file(fmt::format(
         "wheel_EN15302_ref{}.txt", static_cast<char>(std::toupper(static_cast<unsigned char>(name[8]))))));
   return std::nullopt;
 }
@@ -73,8 +74,8 @@ std::optional<profile::Profile> builtin_rail(const std::string& name) {
   if (name == "136re") return profile::arema_136re_rail();
   if (name == "132re") return profile::arema_132re_rail();
   if (name == "knife-edge") return profile::knife_edge_rail();
-  if (name == "uic60-1in40") return profile::read_profile(profile_file("rail_UIC60_MBench_v3_canted_1in40.txt"));
-  if (name == "en15302-a") return profile::read_profile(profile_file("rail_EN15302_refA.txt"));
+  if (name == "uic60-1in40") return io::read_profile(profile_file("rail_UIC60_MBench_v3_canted_1in40.txt"));
+  if (name == "en15302-a") return io::read_profile(profile_file("rail_EN15302_refA.txt"));
   return std::nullopt;
 }
 
@@ -125,7 +126,7 @@ GeometryDescription read_geometry_description(Section& s, const ProfileLookup& l
 
 std::shared_ptr<const dynamics::GeometrySource> build_geometry(GeometryDescription d, const contact::Elastic& elastic) {
   if (!d.table.empty()) {
-    auto table = std::make_shared<const geometry::ContactTable>(geometry::ContactTable::read_csv(d.table));
+    auto table = std::make_shared<const geometry::ContactTable>(read_contact_table(d.table));
     return std::make_shared<dynamics::TableGeometry>(table, elastic);
   }
   if (d.flange_clearance)

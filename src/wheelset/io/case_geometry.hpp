@@ -13,7 +13,7 @@
 #include "wheelset/geometry/contact_search.hpp"
 #include "wheelset/geometry/wheelset_track.hpp"
 #include "wheelset/profile/profile.hpp"
-#include "wheelset/profile/read.hpp"
+#include "wheelset/io/profile_file.hpp"
 
 namespace wheelset::io {
 
@@ -33,7 +33,7 @@ bool builtin_rail_inclined(const std::string& name);
 /// How profile files are read (the kind is set by the reader). A profile value is a built-in name, else a profile
 /// file (relative to the case file).
 struct ProfileLookup {
-  profile::ReadOptions wheel_file, rail_file;
+  io::ProfileReadOptions wheel_file, rail_file;
 };
 
 /// The parsed [geometry] section, before any table is built.

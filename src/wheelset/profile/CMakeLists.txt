@@ -1,5 +1,4 @@
 target_sources(wheelset_lib PRIVATE
   profile.cpp
   parametric.cpp
-  read.cpp
 )

@@ -4,7 +4,7 @@
 // PLAIN TEXT (".txt", ".dat", ".csv", anything not listed below): one point per line, two numbers y z (whitespace or
 // comma separated; further columns ignored); '#' starts a comment. Optional header lines of the form
 //     #@ key = value
-// describe the file (the options of ReadOptions override them):
+// describe the file (the options of ProfileReadOptions override them):
 //     kind        = wheel | rail
 //     units       = mm | m                       (default mm)
 //     z           = up | down                    (direction of increasing z; wheels: "down" = increasing radius)
@@ -36,9 +36,13 @@
 
 #include "wheelset/profile/profile.hpp"
 
-namespace wheelset::profile {
+namespace wheelset::io {
 
-struct ReadOptions {
+using profile::Profile;
+using profile::ProfileKind;
+using profile::ProfilePoint;
+
+struct ProfileReadOptions {
   std::optional<ProfileKind> kind;        ///< wheel or rail (required unless the header or extension says)
   std::optional<std::string> units;       ///< "mm" or "m"
   std::optional<bool> z_up;               ///< true: z increases upwards
@@ -53,7 +57,7 @@ struct ReadOptions {
 };
 
 /// Reads a profile file (format by extension or options.format). Throws InputError / IoError.
-Profile read_profile(const std::filesystem::path& path, const ReadOptions& options = {});
+Profile read_profile(const std::filesystem::path& path, const ProfileReadOptions& options = {});
 
 /// Builds a profile from points already in the canonical frame (profile.hpp) after the checks listed above.
 /// `where` names the origin of the points for messages (a file name).
@@ -67,4 +71,4 @@ Profile profile_from_points(ProfileKind kind, std::vector<ProfilePoint> points, 
 void write_profile(const std::filesystem::path& path, const Profile& profile, const std::vector<std::string>& comments,
                    double step = 1e-4);
 
-}  // namespace wheelset::profile
+}  // namespace wheelset::io

@@ -1,4 +1,4 @@
-#include "wheelset/profile/read.hpp"
+#include "wheelset/io/profile_file.hpp"
 
 #include <fmt/format.h>
 
@@ -12,8 +12,15 @@
 
 #include "wheelset/core/error.hpp"
 #include "wheelset/core/atomic_file.hpp"
+#include "wheelset/io/annotated_text.hpp"
 
-namespace wheelset::profile {
+namespace wheelset::io {
+
+using profile::Profile;
+using profile::ProfileKind;
+using profile::ProfilePoint;
+using profile::Curve;
+using profile::Piece;
 namespace {
 
 struct RawPoint {
@@ -26,26 +33,6 @@ struct RawFile {
   std::map<std::string, std::string> header;  // lower-case keys
   std::map<std::string, int> header_line;
 };
-
-std::string trim(std::string s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::vector<std::string> read_lines(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError(fmt::format("cannot open profile file '{}'", path.string()));
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  return lines;
-}
 
 /// Parses up to `want` numbers from s (separators: whitespace, comma, semicolon). Returns how many were read;
 /// `bad` receives the first token that is not a number.
@@ -70,28 +57,18 @@ int parse_numbers(const std::string& s, double* out, int want, std::string& bad)
 
 RawFile parse_text(const std::filesystem::path& path, const std::vector<std::string>& lines) {
   RawFile f;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const int ln = static_cast<int>(i) + 1;
-    std::string l = lines[i];
-    if (l.rfind("#@", 0) == 0) {
-      const std::string body = l.substr(2);
-      const auto eq = body.find('=');
-      if (eq == std::string::npos)
-        throw InputError(fmt::format("{}:{}: header line needs 'key = value', got '{}'", path.string(), ln, trim(l)));
-      const std::string key = lower(trim(body.substr(0, eq)));
-      f.header[key] = trim(body.substr(eq + 1));
-      f.header_line[key] = ln;
-      continue;
-    }
-    if (const auto h = l.find('#'); h != std::string::npos) l.erase(h);
-    l = trim(l);
-    if (l.empty()) continue;
+  const AnnotatedText t = parse_annotated(lines, path.string());
+  for (const auto& [key, a] : t.annotations) {
+    f.header[key] = a.value;
+    f.header_line[key] = a.line;
+  }
+  for (const AnnotatedText::Line& l : t.data) {
     double v[2];
     std::string bad;
-    const int n = parse_numbers(l, v, 2, bad);
+    const int n = parse_numbers(l.text, v, 2, bad);
     if (!bad.empty() || n < 2)
-      throw InputError(fmt::format("{}:{}: expected two numbers 'y z', got '{}'", path.string(), ln, l));
-    f.points.push_back({v[0], v[1], ln});
+      throw InputError(fmt::format("{}:{}: expected two numbers 'y z', got '{}'", path.string(), l.number, l.text));
+    f.points.push_back({v[0], v[1], l.number});
   }
   return f;
 }
@@ -276,7 +253,7 @@ Profile profile_from_points(ProfileKind kind, std::vector<ProfilePoint> pts, con
   return p;
 }
 
-Profile read_profile(const std::filesystem::path& path, const ReadOptions& opt) {
+Profile read_profile(const std::filesystem::path& path, const ProfileReadOptions& opt) {
   const std::string ext = lower(path.extension().string());
   std::string format = opt.format ? lower(*opt.format) : "";
   if (format.empty()) {
@@ -284,7 +261,7 @@ Profile read_profile(const std::filesystem::path& path, const ReadOptions& opt) 
     else if (ext == ".ban" || ext == ".whl") format = "miniprof";
     else format = "text";
   }
-  const auto lines = read_lines(path);
+  const auto lines = read_lines(path, "profile file");
   const std::string where = path.string();
   RawFile f;
   if (format == "text") f = parse_text(path, lines);
@@ -425,4 +402,4 @@ void write_profile(const std::filesystem::path& path, const Profile& profile, co
   core::write_file_atomic(path, out);
 }
 
-}  // namespace wheelset::profile
+}  // namespace wheelset::io
