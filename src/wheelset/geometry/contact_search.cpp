@@ -828,12 +828,88 @@ struct Walk {
   double climb_y = kNaN;
   Side climb_side = Side::left;
   std::string end_reason;
-  std::vector<Solution> sols;  // last solution of each... (not needed)
 };
 
+// The wheel whose contact jumped from `from` to `to` (-1: none). A jump: the previous contact, followed to the new
+// pose, is no longer the active one (it is another local minimum more than jump_separation away). A contact that
+// merely moves fast (conformal profiles) is followed into the same minimum and is not a jump.
+int jumped_wheel(Searcher& S, const Solution& from, const Solution& to) {
+  const SearchOptions& o = S.options();
+  int wheel = -1;
+  for (Side s : kSides) {
+    const int i = index(s);
+    // Cheap test first: the new contact is where the previous one was predicted to move.
+    if (std::abs(to.active[i].Y - from.active[i].Y - from.Y1[i] * (to.y - from.y)) < 0.5 * o.jump_separation)
+      continue;
+    double d = kInf;
+    for (double wt : {1.0, 0.0}) {  // from the predicted and from the old position
+      Cand c = from.active[i];
+      c.Y += wt * from.Y1[i] * (to.y - from.y);
+      S.follow(s, c, to.y, to.phi);
+      if (std::isfinite(c.G)) d = std::min(d, std::abs(c.Y - to.active[i].Y));
+    }
+    if (d > o.jump_separation) wheel = i;
+  }
+  return wheel;
+}
+
+// The two limits of a jump between prev and sol (bisection on "follows the previous branch"), both at the jump's
+// y; ok = false in either when the jump cannot be resolved.
+struct Jump {
+  Solution left, right;  // the limits on the branch before and after
+  double y = 0;
+};
+Jump locate_jump(Searcher& S, const Solution& prev, const Solution& sol) {
+  double a = prev.y, b = sol.y;
+  Solution sa = prev, sb = sol;
+  for (int it = 0; it < 60 && std::abs(b - a) > 1e-11; ++it) {
+    const double m = 0.5 * (a + b);
+    const Solution sm = S.solve_global(m, sa.phi + sa.phi1 * (m - sa.y));
+    if (!sm.ok) break;
+    if (jumped_wheel(S, sa, sm) < 0) {
+      a = m;
+      sa = sm;
+    } else {
+      b = m;
+      sb = sm;
+    }
+  }
+  const double ys = 0.5 * (a + b);
+  // The bracketing global solutions (|b - a| <= 1e-11 m, so their poses agree to that times the slope) put at ys;
+  // if the bisection stopped early, follow them to ys.
+  if (std::abs(b - a) <= 1e-10) {
+    sa.y = sb.y = ys;
+    S.finish(sa);
+    S.finish(sb);
+    return {sa, sb, ys};
+  }
+  return {S.solve_follow(sa, ys), S.solve_follow(sb, ys), ys};
+}
+
+// Where the flanging wheel's contact passes its flange crown, between prev (before) and y (past): bisection.
+// ok = false when the contact there cannot be followed; then prev's side of the bracket is the answer.
+Solution locate_climb(Searcher& S, const Solution& prev, double y, Side flange_side) {
+  double a = prev.y, b = y;
+  Solution sa = prev;
+  for (int it = 0; it < 60 && std::abs(b - a) > 1e-11; ++it) {
+    const double m = 0.5 * (a + b);
+    const Solution sm = S.solve_follow(sa, m);
+    if (!sm.ok || past_crown(S.track(), flange_side, sm.active[index(flange_side)].Y)) {
+      b = m;
+      continue;
+    }
+    a = m;
+    sa = sm;
+  }
+  Solution sc = S.solve_follow(sa, 0.5 * (a + b));
+  if (!sc.ok) sc.y = sa.y;
+  return sc;
+}
+
+// Walks the table from `start` in direction dir (+1 left, -1 right) to y_end in steps of the option's step,
+// splitting branches at contact jumps and stopping at a climb limit, a profile end or a failed search.
 Walk walk(Searcher& S, const Solution& start, int dir, double y_end) {
   const SearchOptions& o = S.options();
-  const WheelsetTrack& t = S.track();
   Walk w;
   w.branches.emplace_back();
   w.branches.back().push_back(S.record(start));
@@ -852,103 +928,35 @@ Walk walk(Searcher& S, const Solution& start, int dir, double y_end) {
   };
   Solution prev = start;
   const Side flange_side = dir > 0 ? Side::left : Side::right;
-  long k = 1;
   int jumps_here = 0;
-  while (true) {
+  for (long k = 1;; ++k) {
     double y = dir * static_cast<double>(k) * o.step;
-    bool last = false;
-    if (dir * (y - y_end) >= -1e-15) {
-      y = y_end;
-      last = true;
-    }
-    const double dy = y - prev.y;
-    Solution sol = S.solve_global(y, prev.phi + prev.phi1 * dy, &prev);
+    const bool last = dir * (y - y_end) >= -1e-15;
+    if (last) y = y_end;
+    Solution sol = S.solve_global(y, prev.phi + prev.phi1 * (y - prev.y), &prev);
     if (!sol.ok) {
       w.end_reason = fmt::format("the contact search failed at y = {} mm", format_value(y * 1e3));
       break;
     }
     // Contact at a profile end: stop before it.
-    bool at_end = false;
-    for (Side s : kSides)
-      if (sol.active[index(s)].end) at_end = true;
-    if (at_end) {
+    if (sol.active[0].end || sol.active[1].end) {
       w.end_reason = fmt::format("a contact reaches the end of a profile at y = {} mm", format_value(y * 1e3));
       break;
     }
-    // Jump detection: the previous contact, followed to the new pose, is no longer the active one (it is another
-    // local minimum more than jump_separation away). A contact that merely moves fast (conformal profiles) is
-    // followed into the same minimum and is not a jump.
-    auto jumped = [&](const Solution& from, const Solution& to) {
-      int wheel = -1;
-      for (Side s : kSides) {
-        const int i = index(s);
-        // Cheap test first: the new contact is where the previous one was predicted to move.
-        if (std::abs(to.active[i].Y - from.active[i].Y - from.Y1[i] * (to.y - from.y)) < 0.5 * o.jump_separation)
-          continue;
-        double d = kInf;
-        for (double wt : {1.0, 0.0}) {  // from the predicted and from the old position
-          Cand c = from.active[i];
-          c.Y += wt * from.Y1[i] * (to.y - from.y);
-          S.follow(s, c, to.y, to.phi);
-          if (std::isfinite(c.G)) d = std::min(d, std::abs(c.Y - to.active[i].Y));
-        }
-        if (d > o.jump_separation) wheel = i;
-      }
-      return wheel;
-    };
-    const int jump_wheel = jumped(prev, sol);
-    if (jump_wheel >= 0 && jumps_here < 50) {
+    if (jumped_wheel(S, prev, sol) >= 0 && jumps_here < 50) {
       ++jumps_here;
-      // Bisection on the classification "follows the previous branch" between prev.y and y.
-      double a = prev.y, b = y;
-      Solution sa = prev, sb = sol;
-      for (int it = 0; it < 60 && std::abs(b - a) > 1e-11; ++it) {
-        const double m = 0.5 * (a + b);
-        const Solution sm = S.solve_global(m, sa.phi + sa.phi1 * (m - sa.y));
-        if (!sm.ok) break;
-        const bool same = jumped(sa, sm) < 0;
-        if (same) {
-          a = m;
-          sa = sm;
-        } else {
-          b = m;
-          sb = sm;
-        }
-      }
-      const double ys = 0.5 * (a + b);
-      // The limits of the two branches at the jump: the bracketing global solutions (|b - a| <= 1e-11 m, so their
-      // poses agree to that times the slope) put at ys; if the bisection stopped early, follow them to ys.
-      Solution left = sa, right = sb;
-      if (std::abs(b - a) <= 1e-10) {
-        left.y = right.y = ys;
-        S.finish(left);
-        S.finish(right);
-      } else {
-        left = S.solve_follow(sa, ys);
-        right = S.solve_follow(sb, ys);
-      }
+      auto [left, right, ys] = locate_jump(S, prev, sol);
       if (!left.ok || !right.ok) {
         w.end_reason = fmt::format("a contact jump near y = {} mm could not be resolved", format_value(ys * 1e3));
         break;
       }
-      // Not a jump after all (a fast but continuous move that the step could not follow): continue the branch.
+      // Both contacts of the jumping wheel at the two-point position. None: not a jump after all (a fast but
+      // continuous move that the step could not follow), and the branch goes on.
       bool real = false;
-      for (Side s : kSides)
-        if (std::abs(left.active[index(s)].Y - right.active[index(s)].Y) > o.jump_separation) real = true;
-      if (!real) {
-        push(sol, false);
-        prev = sol;
-        if (last) {
-          w.end_reason = "end of the requested range";
-          break;
-        }
-        ++k;
-        continue;
-      }
-      // Both contacts of the jumping wheel at the two-point position.
       for (Side s : kSides) {
         const int i = index(s);
         if (std::abs(left.active[i].Y - right.active[i].Y) > o.jump_separation) {
+          real = true;
           left.second[i] = right.active[i];
           right.second[i] = left.active[i];
           S.finish(left);
@@ -956,32 +964,18 @@ Walk walk(Searcher& S, const Solution& start, int dir, double y_end) {
           w.jumps.emplace_back(s, ys);
         }
       }
-      push(left, true);
-      w.branches.emplace_back();
-      w.branches.back().push_back(S.record(right));
-      prev = right;
-      continue;
-    }
-    // Climb limit: the flanging wheel's contact passes its flange crown.
-    if (o.stop_at_climb_limit && past_crown(t, flange_side, sol.active[index(flange_side)].Y)) {
-      double a = prev.y, b = y;
-      Solution sa = prev;
-      for (int it = 0; it < 60 && std::abs(b - a) > 1e-11; ++it) {
-        const double m = 0.5 * (a + b);
-        const Solution sm = S.solve_follow(sa, m);
-        if (!sm.ok) {
-          b = m;
-          continue;
-        }
-        if (past_crown(t, flange_side, sm.active[index(flange_side)].Y)) b = m;
-        else {
-          a = m;
-          sa = sm;
-        }
+      if (real) {
+        push(left, true);
+        w.branches.emplace_back();
+        w.branches.back().push_back(S.record(right));
+        prev = right;
+        --k;  // the grid point y is still to come, on the new branch
+        continue;
       }
-      const Solution sc = S.solve_follow(sa, 0.5 * (a + b));
+    } else if (o.stop_at_climb_limit && past_crown(S.track(), flange_side, sol.active[index(flange_side)].Y)) {
+      const Solution sc = locate_climb(S, prev, y, flange_side);
       if (sc.ok) push(sc, true);
-      w.climb_y = sc.ok ? sc.y : sa.y;
+      w.climb_y = sc.y;
       w.climb_side = flange_side;
       w.end_reason = fmt::format("climb limit: the {} contact reaches the flange crown", to_string(flange_side));
       break;
@@ -992,7 +986,6 @@ Walk walk(Searcher& S, const Solution& start, int dir, double y_end) {
       w.end_reason = "end of the requested range";
       break;
     }
-    ++k;
   }
   return w;
 }
