@@ -119,14 +119,14 @@ bool hunting_mode(const std::vector<Mode>& ms, Mode& out) {
   return false;
 }
 
-StabilityPoint stability_at(const WheelsetModel& model, double speed) {
+StabilityPoint stability_at(const WheelsetModel& model, double speed, const std::vector<double>* guess) {
   require_positive(speed, "speed", "m/s");
   dynamics::Inputs in = model.inputs();
   in.speed = speed;
   StabilityPoint p;
   p.speed = speed;
-  const Equilibrium eq =
-      find_equilibrium(model, in, std::vector<double>(static_cast<std::size_t>(model.state_size()), 0.0));
+  const Equilibrium eq = find_equilibrium(
+      model, in, guess ? *guess : std::vector<double>(static_cast<std::size_t>(model.state_size()), 0.0));
   p.equilibrium = eq.x;
   if (!eq.summary.converged()) {  // this speed's outcome, not the end of a sweep
     p.ok = false;
@@ -156,11 +156,19 @@ CriticalSpeed critical_speed(const WheelsetModel& model, double from, double to,
     s.message = std::move(message);
     return c;
   };
-  // The hunting mode's growth rate at v; nullopt where the equilibrium or the linearisation failed.
+  // The hunting mode's growth rate at v; nullopt where the equilibrium or the linearisation failed. Each
+  // equilibrium starts from the last one found, its spin perturbation scaled with the speed (beta ~ V: the
+  // braking spin creepage is nearly independent of V), so that Newton mostly needs one iteration.
+  std::vector<double> last;
+  double v_last = 0;
   auto growth = [&](double v) -> std::optional<double> {
     ++s.evaluations;
-    const StabilityPoint p = stability_at(model, v);
+    std::vector<double> guess = last;
+    if (!guess.empty()) guess[dynamics::kBeta] *= v / v_last;
+    const StabilityPoint p = stability_at(model, v, guess.empty() ? nullptr : &guess);
     if (!p.ok) return std::nullopt;
+    last = p.equilibrium;
+    v_last = v;
     return p.has_hunting ? p.hunting.eigenvalue.real() : -1e300;
   };
   // Grid points that fail are skipped: the bracket runs from the last speed that worked.

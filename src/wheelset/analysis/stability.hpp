@@ -63,8 +63,9 @@ struct StabilityPoint {
 };
 
 /// The linear analysis of `model` (made with linear_config) at one speed; a failed equilibrium or linearisation is
-/// that point's outcome (ok = false).
-StabilityPoint stability_at(const dynamics::WheelsetModel& model, double speed);
+/// that point's outcome (ok = false). The equilibrium's Newton starts from `guess` (a state vector), or from rest.
+StabilityPoint stability_at(const dynamics::WheelsetModel& model, double speed,
+                            const std::vector<double>* guess = nullptr);
 
 struct CriticalSpeed {
   bool found = false;
