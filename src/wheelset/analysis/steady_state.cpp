@@ -156,7 +156,8 @@ solve::SolverSummary newton(Problem& p, Eigen::VectorXd& u) {
   for (int restart = 0;; ++restart) {
     const solve::SolverSummary s = solve::solve_nonlinear(F, u, options);
     total.termination = s.termination;
-    total.message = s.message;
+    total.message = restart == 0 ? s.message
+                                 : fmt::format("{} (after {} re-solve(s) of the spin equilibrium)", s.message, restart);
     total.iterations += s.iterations;
     total.evaluations += s.evaluations;
     total.residual = s.residual;
@@ -177,7 +178,6 @@ solve::SolverSummary newton(Problem& p, Eigen::VectorXd& u) {
     const core::RootResult root = core::brent(spin, a, b, 1e-13);
     if (!root.converged) return total;
     u(0) = root.x;
-    total.message += "; re-solving the spin equilibrium";
   }
 }
 

@@ -81,8 +81,9 @@ void check(int flag, const char* what);
 // KINSOL's objects for systems of n unknowns, made once per thread and size and reused by every solve (KINSol may be
 // called again with a new guess; each call starts its counts afresh). Making them per solve (a context, three
 // vectors, a matrix, a linear solver, KINSOL's memory with its own dozen vectors) cost 8 % of a critical-speed
-// search, whose ~50 equilibria each take two Newton iterations.
+// search (~50 equilibria of a few iterations each). A solve inside a residual (nested) gets objects of its own.
 struct Kinsol {
+  bool busy = false;
   SUNContext ctx = nullptr;
   N_Vector u = nullptr, scale_u = nullptr, scale_f = nullptr;
   SUNMatrix A = nullptr;
@@ -117,12 +118,27 @@ struct Kinsol {
       if (v) N_VDestroy(v);
     if (ctx) SUNContext_Free(&ctx);
   }
-  static Kinsol& for_size(int n) {
+};
+
+// The objects of one solve: this thread's cached ones for the size, or (nested) new ones; returned when done.
+class KinsolLease {
+ public:
+  explicit KinsolLease(int n) {
     thread_local std::map<int, std::unique_ptr<Kinsol>> cache;
-    std::unique_ptr<Kinsol>& k = cache[n];
-    if (!k) k = std::make_unique<Kinsol>(n);
-    return *k;
+    std::unique_ptr<Kinsol>& cached = cache[n];
+    if (!cached) cached = std::make_unique<Kinsol>(n);
+    if (cached->busy) own_ = std::make_unique<Kinsol>(n);
+    k_ = own_ ? own_.get() : cached.get();
+    k_->busy = true;
   }
+  ~KinsolLease() { k_->busy = false; }
+  KinsolLease(const KinsolLease&) = delete;
+  KinsolLease& operator=(const KinsolLease&) = delete;
+  Kinsol& operator*() const { return *k_; }
+
+ private:
+  std::unique_ptr<Kinsol> own_;
+  Kinsol* k_ = nullptr;
 };
 
 void check(int flag, const char* what) {
@@ -145,8 +161,7 @@ SolverSummary solve_nonlinear(const Residual& F, Eigen::VectorXd& u, const Newto
     return s;
   };
 
-  // A guess that already solves the system needs no solver (an equilibrium at a speed of a critical-speed search
-  // usually does: the centred wheelset): KINSOL's set-up would cost more than the one evaluation.
+  // A guess that already solves the system needs no KINSOL call (a continuation's exact guess, a symmetric case).
   p.u = u;
   p.sys_valid = p.eval(u, p.r);
   if (p.sys_valid && p.r.cwiseAbs().maxCoeff() < options.tolerance) {
@@ -154,7 +169,8 @@ SolverSummary solve_nonlinear(const Residual& F, Eigen::VectorXd& u, const Newto
     return finish(SolverTermination::converged, "converged at the initial guess");
   }
 
-  Kinsol& k = Kinsol::for_size(n);
+  const KinsolLease lease(n);
+  Kinsol& k = *lease;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(k.u), n) = u;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(k.scale_u), n) = options.step.cwiseInverse();
   check(KINSetUserData(k.mem, &p), "KINSetUserData");
