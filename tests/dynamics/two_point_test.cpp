@@ -175,3 +175,35 @@ TEST(ContactJumps, S1002OnUic60CrossesItsTreadJumpsWithPlasticImpacts) {
 
 }  // namespace
 }  // namespace wheelset::dynamics
+
+namespace wheelset::dynamics {
+namespace {
+
+TEST(UnilateralStrike, ThePaperWheelsetAt30MetresPerSecondLosesBothTreadsAtItsFirstFlangeStrike) {
+  // cg_load at 30 m/s: the right wheel strikes its flange at the same instant as with the default lock (the motion
+  // before is the same); the unilateral plastic impact then leaves only the flange closed (both treads open: the
+  // 70 deg flange's impulse lifts the wheelset) and the rigid model ends with the left wheel lifting. The strike
+  // dissipates energy.
+  auto run = [](const std::string& strike) {
+    const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml",
+                                     {"simulation.speed=30", "contact.strike=\"" + strike + "\""});
+    const WheelsetModel m(c.model, c.geometry, c.track);
+    return solve::simulate(m, c.initial, c.simulation, [](const solve::Sample&) {});
+  };
+  const solve::SimulationResult lock = run("lock"), uni = run("unilateral");
+  ASSERT_FALSE(lock.events.empty());
+  EXPECT_EQ(lock.events.front().kind, EventKind::flange_contact_begin);
+  EXPECT_EQ(uni.termination, solve::Termination::wheel_lift) << uni.message;
+  ASSERT_EQ(uni.events.size(), 2u);
+  EXPECT_EQ(uni.events[0].kind, EventKind::flange_contact_begin);
+  EXPECT_EQ(uni.events[0].wheel, core::Side::right);
+  EXPECT_EQ(uni.events[1].kind, EventKind::wheel_lift);
+  EXPECT_EQ(uni.events[1].wheel, core::Side::left);
+  EXPECT_NEAR(uni.t_end, lock.events.front().t, 1e-9);
+  EXPECT_GT(uni.impact_energy, 0.0);
+  EXPECT_EQ(uni.hop_strikes, 0);
+  EXPECT_GT(lock.hop_strikes, 0);  // the lock neglects what the unilateral strike resolves
+}
+
+}  // namespace
+}  // namespace wheelset::dynamics

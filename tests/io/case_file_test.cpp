@@ -76,6 +76,17 @@ TEST(CaseFile, AnImpulseFreeJumpNeedsSingleContact) {
   EXPECT_EQ(error_of(kGood, {"contact.two_point=false", "contact.jump_impact=false"}), "");
 }
 
+TEST(CaseFile, StrikeModelAndRestitutionAreChecked) {
+  std::string m = error_of(kGood, {"contact.strike=\"bounce\""});
+  EXPECT_NE(m.find("contact.strike"), std::string::npos) << m;
+  EXPECT_NE(m.find("unilateral"), std::string::npos) << m;
+  m = error_of(kGood, {"contact.strike=\"unilateral\"", "contact.restitution=-0.1"});
+  EXPECT_NE(m.find("contact.restitution"), std::string::npos) << m;
+  m = error_of(kGood, {"contact.restitution=0.5"});  // a restitution needs the unilateral strike
+  EXPECT_NE(m.find("strike = \"unilateral\""), std::string::npos) << m;
+  EXPECT_EQ(error_of(kGood, {"contact.strike=\"unilateral\"", "contact.restitution=0.5"}), "");
+}
+
 TEST(CaseFile, MissingSpeedIsRequiredAndOverridesApply) {
   const std::string m = error_of(replace(kGood, "speed = 30.0\n", ""));
   EXPECT_NE(m.find("simulation.speed"), std::string::npos) << m;

@@ -112,30 +112,40 @@ void ContactAutomaton::cross_without_impulse(double t, std::vector<double>& x, i
   if (ok_before && ok_after) impact_energy_ += before.energy - after.energy;
 }
 
-// The contact of wheel k jumps (tread <-> flange): plastic impact, then two-point contact if it holds.
-void ContactAutomaton::strike(double t, std::vector<double>& x, int k) {
+// The contact of wheel k jumps (tread <-> flange): the unilateral impact, then two-point contact if it holds.
+ContactAutomaton::Reset ContactAutomaton::strike(double t, std::vector<double>& x, int k) {
   const double yf = flange_onset(k);
   if (!model_.config().contact.jump_impact) {  // (the caller records flange_contact_begin)
     if (!outward(x, k)) record(t, EventKind::flange_contact_end, k);
     cross_without_impulse(t, x, k, yf);
-    return;
+    return {};
   }
   place_at(x, k, yf, 0.0);
   using R = WheelsetModel::JumpImpact::Result;
   const WheelsetModel::JumpImpact imp = model_.jump_impact(k, x.data());
   impact_energy_ += imp.energy_lost;
-  if (imp.tread_impulse_negative && imp.result == R::two_point) ++hop_strikes_;
+  if (imp.hop) ++hop_strikes_;
+  if (imp.result == R::lift) {  // the impact throws a wheel off every contact: the rigid model ends here
+    const int w = imp.lifting_wheel;
+    record(t, EventKind::wheel_lift, w);
+    return {Reset::Stop::wheel_lift,
+            fmt::format("the {} wheel lifts at the {} wheel's flange strike at t = {:.6f} s: the plastic impact "
+                        "leaves it no contact (impulses: tread {:.4g}, flange {:.4g}, other wheel {:.4g} N s; "
+                        "separation velocities {:.3g}, {:.3g}, {:.3g} mm/s)",
+                        wheel_name(w), wheel_name(k), t, imp.impulse[0], imp.impulse[1], imp.impulse[2],
+                        1e3 * imp.separation[0], 1e3 * imp.separation[1], 1e3 * imp.separation[2])};
+  }
   if (imp.result == R::tread) {
     mode_ = ContactMode::single;
     place_at(x, k, yf, -1.0);
     record(t, EventKind::flange_contact_end, k);
-    return;
+    return {};
   }
   if (imp.result == R::flange) {
     mode_ = ContactMode::single;
     place_at(x, k, yf, +1.0);
     record(t, EventKind::tread_lift, k);
-    return;
+    return {};
   }
   mode_ = k == 0 ? ContactMode::two_point_left : ContactMode::two_point_right;
   const double W = model_.axle_load();  // the starting guess in the new mode
@@ -143,7 +153,7 @@ void ContactAutomaton::strike(double t, std::vector<double>& x, int k) {
   memory_.N[2] = 0.25 * W;
   memory_.contacts = 0;
   record(t, EventKind::two_point_contact_begin, k);
-  if (!evaluate(t, x.data(), dx_.data(), probe_)) return;
+  if (!evaluate(t, x.data(), dx_.data(), probe_)) return {};
   if (probe_.contact[k].N <= 0) {  // the flange does not hold the wheelset: back on the tread
     mode_ = ContactMode::single;
     place_at(x, k, yf, -1.0);
@@ -153,6 +163,7 @@ void ContactAutomaton::strike(double t, std::vector<double>& x, int k) {
     place_at(x, k, yf, +1.0);
     record(t, EventKind::tread_lift, k);
   }
+  return {};
 }
 
 ContactAutomaton::Reset ContactAutomaton::on_event(double t, std::vector<double>& x, const std::vector<int>& fired) {
@@ -180,7 +191,7 @@ ContactAutomaton::Reset ContactAutomaton::on_event_single(double t, std::vector<
     if (f(jump) == 0 && !near_jump) continue;
     jumped = true;
     if (f(jump) > 0) record(t, EventKind::flange_contact_begin, w);
-    strike(t, x, w);
+    if (Reset r = strike(t, x, w); r.stop != Reset::Stop::none) return r;
   }
   // Other jumps (within the tread): plastic impact onto the contact on the other side, no two-point contact.
   int i = index(Witness::other_jumps);

@@ -82,7 +82,7 @@ class ContactAutomaton {
   void place_at(std::vector<double>& x, int k, double y_jump, double side) const;
   bool outward(const std::vector<double>& x, int k) const;
   void cross_without_impulse(double t, std::vector<double>& x, int k, double y_jump);
-  void strike(double t, std::vector<double>& x, int k);
+  Reset strike(double t, std::vector<double>& x, int k);
   Reset on_event_single(double t, std::vector<double>& x, const std::vector<int>& fired);
   Reset on_event_two_point(double t, std::vector<double>& x, const std::vector<int>& fired);
   void record(double t, EventKind kind, int wheel) { events_.push_back({t, kind, core::side_of(wheel)}); }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "wheelset/core/error.hpp"
+#include "wheelset/dynamics/impact.hpp"
 
 namespace wheelset::dynamics {
 
@@ -43,6 +44,10 @@ WheelsetModel::WheelsetModel(ModelConfig config, std::shared_ptr<const GeometryS
   require_non_negative(config_.contact.mu_tread, "tread friction coefficient", "");
   require_non_negative(config_.contact.mu_flange, "flange friction coefficient", "");
   if (config_.contact.max_iterations < 1) throw InputError("normal-force iteration cap must be >= 1");
+  if (config_.contact.strike != "lock" && config_.contact.strike != "unilateral")
+    throw InputError(fmt::format("unknown strike model '{}' (known: lock, unilateral)", config_.contact.strike));
+  if (!(config_.contact.restitution >= 0 && config_.contact.restitution <= 1))
+    throw InputError(fmt::format("restitution coefficient must be in [0, 1], got {}", config_.contact.restitution));
   inputs_ = {config_.speed, config_.loads, config_.contact.normal_tolerance};
   check_inputs(inputs_);
   const Suspension& s = config_.suspension;
@@ -312,26 +317,70 @@ WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x, double y_
   const Eigen::MatrixXd J2 = jac(tread) * P2;
   const Eigen::VectorXd v2 = P2 * project(J2);
   const Eigen::VectorXd q2 = jac(tread) * v2;
-  const Eigen::VectorXd impulse = M * (q2 - qd);
-  const Eigen::Vector3d P = Wn.colPivHouseholderQr().solve(impulse);  // impulses of the three contacts
 
   JumpImpact out;
-  out.tread_impulse_negative = P(0) < 0;
   Eigen::VectorXd v;
-  // Arriving from the tread, the strike locks u even when a rigid impact would need the tread to pull (a rigid
-  // wheel would hop up the flange and chatter between flange and tread without end); see docs/model.md §5.6.
-  if (two_point_allowed && (!from_flange || P(0) >= 0) && P(1) >= 0) {
-    out.result = JumpImpact::Result::two_point;
-    v = v2;
-    out.energy_lost = T0 - 0.5 * q2.dot(M * q2);
+  if (two_point_allowed && config_.contact.strike == "unilateral") {
+    // The unilateral impact over the striking wheel's tread and flange and the other wheel's tread (plastic or
+    // with restitution): its active set decides the mode. A contact that opens with a positive separation velocity
+    // leaves; a wheel left with no closed contact lifts (the rigid model stops).
+    const ImpactSolution sol = unilateral_impact(M, Wn, qd, config_.contact.restitution);
+    out.impulse = {sol.impulse(0), sol.impulse(1), sol.impulse(2)};
+    out.separation = {sol.normal_after(0), sol.normal_after(1), sol.normal_after(2)};
+    out.solved = sol.solved;
+    const double vtol = 1e-9 * std::max(1.0, sol.normal_after.cwiseAbs().maxCoeff());
+    auto closed = [&](int c) { return ((sol.active >> c) & 1u) != 0 || sol.normal_after(c) <= vtol; };
+    const bool tread_on = closed(0), flange_on = closed(1), other_on = closed(2);
+    auto independent = [&](const Eigen::VectorXd& q) {  // (y', psi'[, y_rL', y_rR']) of Q'
+      Eigen::VectorXd w(nv);
+      w(0) = q(0);
+      w(1) = q(3);
+      if (flex) w.tail(2) = q.tail(2);
+      return w;
+    };
+    if (!other_on || (!tread_on && !flange_on)) {
+      out.result = JumpImpact::Result::lift;
+      out.lifting_wheel = other_on ? k : 1 - k;
+      v = independent(sol.velocity);
+      out.energy_lost = sol.energy_lost;
+    } else if (tread_on && flange_on) {
+      out.result = JumpImpact::Result::two_point;
+    } else {
+      out.result = flange_on ? JumpImpact::Result::flange : JumpImpact::Result::tread;
+    }
+    const double e = config_.contact.restitution;
+    if (out.result != JumpImpact::Result::lift && e > 0) {  // the bounce: Newton's law, velocities from the LCP
+      v = independent(sol.velocity);
+      out.energy_lost = sol.energy_lost;
+    } else if (out.result == JumpImpact::Result::two_point) {  // plastic: the projection onto the contact set
+      v = v2;
+      out.energy_lost = T0 - 0.5 * q2.dot(M * q2);
+    } else if (out.result != JumpImpact::Result::lift) {
+      const Eigen::MatrixXd J = jac(out.result == JumpImpact::Result::flange ? flange : tread);
+      v = project(J);
+      const Eigen::VectorXd qp = J * v;
+      out.energy_lost = T0 - 0.5 * qp.dot(M * qp);
+    }
   } else {
+    // strike = lock, or one contact per wheel (the paper's switch). The impulses of the three contacts in two-point
+    // contact: arriving from the tread, the strike locks u even when a rigid impact would need the tread to pull
+    // (a rigid wheel would hop up the flange and chatter between flange and tread without end; counted as hop).
     // Without two-point contact a strike rides up the flange and a descent lands on the tread.
-    const bool onto_flange = two_point_allowed ? P(1) >= 0 : !from_flange;
-    out.result = onto_flange ? JumpImpact::Result::flange : JumpImpact::Result::tread;
-    const Eigen::MatrixXd J = jac(onto_flange ? flange : tread);
-    v = project(J);
-    const Eigen::VectorXd qp = J * v;
-    out.energy_lost = T0 - 0.5 * qp.dot(M * qp);
+    const Eigen::Vector3d P = Wn.colPivHouseholderQr().solve(M * (q2 - qd));
+    out.impulse = {P(0), P(1), P(2)};
+    if (two_point_allowed && (!from_flange || P(0) >= 0) && P(1) >= 0) {
+      out.result = JumpImpact::Result::two_point;
+      out.hop = P(0) < 0;
+      v = v2;
+      out.energy_lost = T0 - 0.5 * q2.dot(M * q2);
+    } else {
+      const bool onto_flange = two_point_allowed ? P(1) >= 0 : !from_flange;
+      out.result = onto_flange ? JumpImpact::Result::flange : JumpImpact::Result::tread;
+      const Eigen::MatrixXd J = jac(onto_flange ? flange : tread);
+      v = project(J);
+      const Eigen::VectorXd qp = J * v;
+      out.energy_lost = T0 - 0.5 * qp.dot(M * qp);
+    }
   }
   x[kYd] = v(0);
   x[kPsid] = v(1);

@@ -8,6 +8,7 @@
 // iterating because the creep forces depend on the normal forces.
 
 #include <Eigen/Dense>
+#include <array>
 #include <memory>
 #include <string>
 
@@ -124,17 +125,28 @@ class WheelsetModel {
 
   /// What a contact-jump impact leads to.
   struct JumpImpact {
-    enum class Result { two_point, tread, flange } result = Result::two_point;
-    double energy_lost = 0;  ///< kinetic energy lost [J]
-    bool tread_impulse_negative = false;  ///< a rigid impact would have lifted the tread (the wheel would hop)
+    /// two_point: tread and flange of the wheel carry it; tread: it stays on (or lands on) its tread; flange: its
+    /// tread lifts and the flange alone carries it (the climb begins); lift: a wheel leaves every contact.
+    enum class Result { two_point, tread, flange, lift } result = Result::two_point;
+    int lifting_wheel = -1;          ///< lift: 0 left, 1 right
+    double energy_lost = 0;          ///< kinetic energy lost [J]
+    std::array<double, 3> impulse{}; ///< two-point allowed: the normal impulses of the striking wheel's tread and
+                                     ///< flange and of the other wheel's tread [N s] (dynamics/impact.hpp)
+    std::array<double, 3> separation{};  ///< the same contacts' normal velocities after it [m/s], > 0 opening
+    bool solved = true;              ///< the unilateral impact found a consistent outcome
+    /// strike = lock: the strike locked two-point contact although the tread impulse would pull (the neglect)
+    bool hop = false;
   };
   /// The wheelset reaches the contact jump of wheel k (0 left, 1 right), where tread and flange touch together,
-  /// with a velocity that the new contact does not allow: a plastic impact (docs/model.md §5.6). The candidate
-  /// post-impact velocities are the kinetic-energy-metric projections of the pre-impact velocity of
-  /// Q = (y, z, phi, psi[, y_rL, y_rR]) onto the velocities each contact set allows: two-point contact (u_k locked),
-  /// flange only, tread only: Q+ = J (J^T M J)^-1 J^T M Q-. Two-point contact is taken if its impulses on tread and
-  /// flange are both compressive; if the tread impulse would pull, the wheel leaves the tread and rides up the
-  /// flange; if the flange impulse would pull, it stays on the tread. Modifies the velocities in x.
+  /// with a velocity that the new contact does not allow (docs/model.md §5.6). With two-point contact allowed and
+  /// contact.strike = unilateral: the unilateral impact (dynamics::unilateral_impact, plastic or with contact.restitution) over the tread and flange
+  /// of wheel k and the tread of the other wheel, in the kinetic-energy metric of Q = (y, z, phi, psi[, y_rL, y_rR]);
+  /// its closed contacts give the result. Plastic, the velocity after is the projection onto that contact set,
+  /// Q+ = J (J^T M J)^-1 J^T M Q-. With strike = lock (the default until the unilateral strike is validated
+  /// against the elastic model, issue 13): a strike from the tread locks two-point contact when the flange impulse
+  /// is compressive, whatever the tread's (a pulling tread impulse is neglected and counted, `hop`). Without two-point
+  /// contact: a strike rides up the flange and a descent lands on the tread (plastic projection). Modifies the
+  /// velocities in x.
   JumpImpact jump_impact(int k, double* x) const;
   /// The same at another contact jump y_jump of wheel k, where the contact changes without two-point contact:
   /// the result is `tread` (the side of smaller s y, s = +1 left, -1 right: away from wheel k's flange) or `flange`.

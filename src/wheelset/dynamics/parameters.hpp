@@ -30,6 +30,13 @@ struct ContactModel {
   /// the change is reported). False is a reading of how a model with vertical and roll from the constraints but no
   /// impact law, like the paper's, treats a flange strike.
   bool jump_impact = true;
+  /// How a flange strike with two-point contact allowed is resolved (docs/model.md §5.6): lock (default) locks
+  /// two-point contact whenever the flange impulse is compressive and neglects a pulling tread impulse (counted as
+  /// hop_strikes); unilateral solves the impact over both treads and the flange with impulses >= 0 and
+  /// complementarity, and ends the run with wheel_lift where it leaves a wheel no contact.
+  std::string strike = "lock";
+  /// Newton's restitution coefficient of a unilateral strike [-], in [0, 1]: 0 plastic (default), 1 elastic.
+  double restitution = 0;
   bool spin_moment = true;      ///< include the spin moment Mz of each contact in the yaw/roll moments
   bool spin_creep = true;       ///< pass the spin creepage to the creep law (false: spin creepage treated as 0)
   bool frozen_coefficients = false;  ///< creep coefficients and ellipse from the static load W/2 on each wheel

@@ -28,6 +28,9 @@ void read_contact(Section& s, dynamics::ContactModel& c) {
   c.jump_impact = s.boolean("jump_impact", c.jump_impact);
   if (!c.jump_impact && c.two_point)
     s.fail("jump_impact", "false needs two_point = false (two-point contact is entered by a plastic strike)");
+  c.strike = s.choice("strike", {"lock", "unilateral"}, c.strike);
+  c.restitution = s.in_range("restitution", "-", 0.0, 1.0, c.restitution);
+  if (c.restitution > 0 && c.strike != "unilateral") s.fail("restitution", "needs strike = \"unilateral\"");
   c.spin_moment = s.boolean("spin_moment", c.spin_moment);
   c.normal_tolerance = s.positive("normal_tolerance", "-", c.normal_tolerance);
   c.max_iterations = static_cast<int>(s.integer("max_iterations", c.max_iterations));

@@ -199,7 +199,9 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
       const bool go_on = observe_before_event(t);
       const ContactAutomaton::Reset reset = automaton.on_event(t, x, r.events);
       if (reset.stop != ContactAutomaton::Reset::Stop::none) {
-        emit(t);
+        // A strike that lifts a wheel leaves velocities the rigid constraint cannot carry: the sample is written,
+        // its forces are not taken into the extrema.
+        emit(t, reset.stop != ContactAutomaton::Reset::Stop::wheel_lift);
         return finish(termination_of(reset.stop), t, reset.message);
       }
       // The state after the event, in its new contact mode.
