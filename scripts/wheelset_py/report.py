@@ -28,10 +28,13 @@ def headline(r):
                 f"flanges in a limit cycle to the end of the run, with L/V at most {lv:.2f}")
     ni = [(v, r[f"no_impulse_{v}"]) for v in (30, 35, 110)]
     ni_text = ", ".join(f"{v} m/s: {TERMINATION[j['termination']]} at {j['termination_time']:.2f} s" for v, j in ni)
-    return (f"**Derailment.** With the flange strike as a plastic impact into tread + flange contact, {ours}; the paper "
-            f"reports wheel lift for the cg-loaded wheelset at higher speed and wheel climb at 110 m/s. Crossing the "
-            f"strike without impulse, as the paper appears to have done (energy is created, not physics), gives "
-            f"{ni_text}.")
+    un = [(v, r[f"unilateral_{v}"]) for v in (30, 35, 110)]
+    un_text = ", ".join(f"{v} m/s: {TERMINATION[j['termination']]} at {j['termination_time']:.2f} s" for v, j in un)
+    return (f"**Derailment.** With the flange strike as a plastic impact locked into tread + flange contact (the "
+            f"default, which neglects a pulling tread impulse), {ours}; the paper reports wheel lift for the "
+            f"cg-loaded wheelset at higher speed and wheel climb at 110 m/s. Resolving the strike as a unilateral "
+            f"impact (no contact pulls) gives {un_text}. Crossing the strike without impulse, as the paper appears to "
+            f"have done (energy is created, not physics), gives {ni_text}.")
 
 
 def table_row(e, linear_frequency):
@@ -55,6 +58,25 @@ def no_impulse_row(v, j):
     """A row of the table of the runs without impulse at the flange strike, from the run's summary.json."""
     return (f"| {v} m/s | {TERMINATION[j['termination']]} | {j['termination_time']:.4f} | {0.0 - j['impact_energy']:.1f} | "
             f"{j['max_LV']['left']:.3f} | {j['max_LV']['right']:.3f} |")
+
+
+def unilateral_row(v, j):
+    """A row of the table of the runs with the unilateral flange strike, from the run's summary.json."""
+    return (f"| {v} m/s | {TERMINATION[j['termination']]} | {j['termination_time']:.4f} | {j['impact_energy']:.3f} | "
+            f"{j['max_LV']['left']:.3f} | {j['max_LV']['right']:.3f} |")
+
+
+def unilateral_outcomes(r):
+    """In words, from the runs with the unilateral strike: where a wheel lifts, at which flange strike."""
+    parts = []
+    for v in (30, 35, 110):
+        j = r[f"unilateral_{v}"]
+        strikes = sum(1 for e in j["events"] if e["kind"] == "flange_contact_begin")
+        if j["termination"] == "wheel_lift" and strikes > 0:
+            parts.append(f"at {v} m/s a wheel lifts at flange strike {strikes} ({j['termination_time']:.3f} s)")
+        else:
+            parts.append(f"at {v} m/s {TERMINATION[j['termination']]} after {strikes} flange strike(s)")
+    return "; ".join(parts)
 
 
 def linear_frequencies(r):
@@ -148,7 +170,17 @@ def _derailment(r):
              "reading of the paper's method, not physics) the flange contact would have to pull right after the "
              "crossing, so the wheel lifts at the first strike:", "",
              "| run | outcome | time [s] | energy gained at strikes [J] | max L/V left | max L/V right |", "|---|---|---|---|---|---|"]
-    return lines + [no_impulse_row(v, r[f"no_impulse_{v}"]) for v in (30, 35, 110)]
+    lines += [no_impulse_row(v, r[f"no_impulse_{v}"]) for v in (30, 35, 110)]
+    lines += ["", "The default resolves a strike by locking tread and flange together whenever the flange impulse "
+              "presses, and neglects a tread impulse that would have to pull (counted as `hop_strikes`: "
+              + ", ".join(f"{r[f'run_{v}']['hop_strikes']} at {v} m/s" for v in (30, 35, 110)) + "). Resolved "
+              "instead as a unilateral impact (docs/model.md §5.6: Newton's law at the striking wheel's tread and "
+              "flange and the other wheel's tread, impulses ≥ 0, plastic): " + unilateral_outcomes(r) + ". Each "
+              "run's summary.json gives the impulses and the separation velocities; what follows a hop needs an "
+              "elastic contact.", "",
+              "| run | outcome | time [s] | energy lost at strikes [J] | max L/V left | max L/V right |",
+              "|---|---|---|---|---|---|"]
+    return lines + [unilateral_row(v, r[f"unilateral_{v}"]) for v in (30, 35, 110)]
 
 
 def _figures(figures):

@@ -29,6 +29,7 @@ LIMIT_CYCLE_OFFSETS = [0.001, 0.004, 0.007]  # m
 BASIN_SPEEDS = [2, 5, 10, 15, 20, 25, 30]
 BASIN_OFFSETS = [0.0005, 0.001, 0.002, 0.003, 0.004, 0.005, 0.006, 0.007, 0.0079]
 NO_IMPULSE = ["--set", "contact.two_point=false", "--set", "contact.jump_impact=false"]
+UNILATERAL = ["--set", 'contact.strike="unilateral"']
 GEOMETRY_FIGURES = (("delta_r", "Rolling-radius difference versus lateral displacement"),
                     ("contact_angles", "Contact angles versus lateral displacement"),
                     ("roll", "Wheelset roll versus lateral displacement"),
@@ -206,6 +207,16 @@ def no_impulse_runs(s):
            "crossing (negative: the wheel lifts there).")
 
 
+def unilateral_runs(s):
+    """4c. The flange strike as a unilateral impact (docs/model.md §5.6): impulses >= 0 at the striking wheel's tread
+    and flange and the other wheel's tread; the rigid model ends where the strike leaves a wheel no contact."""
+    for v, case in ((30, CG), (35, CG), (110, WL)):
+        speed = ["--set", f"simulation.speed={v}"] if case == CG else []
+        s.r[f"unilateral_{v}"] = s.tool(f"run at {v} m/s, unilateral flange strike",
+                                        ["run", case, "--out", s.path(f"unilateral_{v}")] + speed + UNILATERAL
+                                        + s.end_time(4.0 if case == CG else 2.0))
+
+
 def steady_steering(s):
     """5. Steady-state steering on tangent and curved track (the paper's Figures 10 and 11), and tread + flange
     (two-point) contact: at each yaw the wheelset sits at the flange jump and the applied lateral force is swept;
@@ -231,7 +242,7 @@ def steady_steering(s):
 
 
 STEPS = (contact_geometry, linear_stability, limit_cycles, bifurcation, basin, cg_load_runs, wheel_climb_run,
-         no_impulse_runs, steady_steering)
+         no_impulse_runs, unilateral_runs, steady_steering)
 
 
 def versions(exe):
