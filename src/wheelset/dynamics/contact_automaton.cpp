@@ -134,12 +134,12 @@ ContactAutomaton::Reset ContactAutomaton::strike(double t, std::vector<double>& 
     const double v = w == k ? std::max(imp.separation[0], imp.separation[1]) : imp.separation[2];
     const double a = model_.axle_load() / model_.config().inertia.mass;
     return {Reset::Stop::wheel_lift,
-            fmt::format("the {} wheel lifts at the {} wheel's flange strike at t = {:.6f} s: the plastic impact "
-                        "leaves it no contact (impulses: tread {:.4g}, flange {:.4g}, other wheel {:.4g} N s; "
+            fmt::format("the {} wheel lifts at the {} wheel's flange strike at t = {:.6f} s: the impact (restitution "
+                        "{:g}) leaves it no contact (impulses: tread {:.4g}, flange {:.4g}, other wheel {:.4g} N s; "
                         "separation velocities {:.3g}, {:.3g}, {:.3g} mm/s; as a ballistic hop under the axle load "
                         "it would rise about {:.3g} um and land after about {:.3g} ms)",
-                        wheel_name(w), wheel_name(k), t, imp.impulse[0], imp.impulse[1], imp.impulse[2],
-                        1e3 * imp.separation[0], 1e3 * imp.separation[1], 1e3 * imp.separation[2],
+                        wheel_name(w), wheel_name(k), t, model_.config().contact.restitution, imp.impulse[0],
+                        imp.impulse[1], imp.impulse[2], 1e3 * imp.separation[0], 1e3 * imp.separation[1], 1e3 * imp.separation[2],
                         1e6 * v * v / (2 * a), 1e3 * 2 * v / a)};
   }
   if (imp.result == R::tread) {

@@ -329,7 +329,8 @@ WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x, double y_
     out.separation = {sol.normal_after(0), sol.normal_after(1), sol.normal_after(2)};
     out.solved = sol.solved;
     const double vtol = 1e-9 * std::max(1.0, sol.normal_after.cwiseAbs().maxCoeff());
-    auto closed = [&](int c) { return ((sol.active >> c) & 1u) != 0 || sol.normal_after(c) <= vtol; };
+    // Closed: not opening after the impact (with restitution a struck contact carries an impulse and still opens).
+    auto closed = [&](int c) { return sol.normal_after(c) <= vtol; };
     const bool tread_on = closed(0), flange_on = closed(1), other_on = closed(2);
     auto independent = [&](const Eigen::VectorXd& q) {  // (y', psi'[, y_rL', y_rR']) of Q'
       Eigen::VectorXd w(nv);
