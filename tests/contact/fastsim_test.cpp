@@ -3,9 +3,12 @@
 #include "wheelset/contact/fastsim.hpp"
 
 #include <gmock/gmock.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 #include "allocation_counter.hpp"
@@ -80,9 +83,15 @@ TEST_F(FastsimTest, SpinMomentSlopesAreThoseOfTheThreeFlexibilityTheory) {
 }
 
 TEST_F(FastsimTest, GridConvergence) {
-  // Error of the forces against a 640 x 640 solution; the defaults (20 x 20) stay within 0.5 % for
-  // translational creepage and 1.1 % for spin-dominated cases, and refining the grid reduces the error.
-  const Fastsim reference({640, 640, FastsimBound::parabolic});
+  // Error of the forces against a 640 x 640 solution, for both traction bounds (docs/creep_laws.md, table). The
+  // default grid (20 x 20) stays within 0.5 % (parabolic) and 1.6 % (elliptic: the square-root edge of the bound is
+  // resolved more slowly; measured 1.47 % at the start of the creep curve) for translational creepage and 1.1 % for
+  // spin-dominated cases, and refining the grid reduces the error. Parabolic: at first order or better at every
+  // step. Elliptic: from 40 x 40 on, and more slowly with large spin (measured (0, 1e-3, -0.5): 8.5e-4, 1.67e-3,
+  // 1.25e-3, 7.5e-4 at 20, 40, 80, 160; the 20 x 20 value is by chance small).
+  for (const FastsimBound bound : {FastsimBound::parabolic, FastsimBound::elliptic}) {
+  const bool elliptic = bound == FastsimBound::elliptic;
+  const Fastsim reference({640, 640, bound});
   struct Case {
     Creepage s;
     double tol_default;
@@ -94,15 +103,22 @@ TEST_F(FastsimTest, GridConvergence) {
     const CreepForce R = reference.evaluate(cs.s, c);
     const double scale = std::hypot(R.Fx, R.Fy);
     auto error = [&](int n) {
-      const CreepForce F = Fastsim({n, n, FastsimBound::parabolic}).evaluate(cs.s, c);
+      const CreepForce F = Fastsim({n, n, bound}).evaluate(cs.s, c);
       return std::hypot(F.Fx - R.Fx, F.Fy - R.Fy) / scale;
     };
     const double e20 = error(20), e40 = error(40), e80 = error(80), e160 = error(160);
-    EXPECT_LT(e20, cs.tol_default) << cs.s.xi << " " << cs.s.eta << " " << cs.s.phi;
-    EXPECT_LT(e40, e20);
-    EXPECT_LT(e80, e40);
-    EXPECT_LT(e160, 0.6 * e80);
-    EXPECT_LT(e160, 1.5e-3);
+    const std::string what = fmt::format("bound {}, creepage {} {} {}: errors {:.2e} {:.2e} {:.2e} {:.2e}",
+                                         bound == FastsimBound::parabolic ? "parabolic" : "elliptic", cs.s.xi,
+                                         cs.s.eta, cs.s.phi, e20, e40, e80, e160);
+    EXPECT_LT(e20, elliptic && cs.tol_default < 1e-2 ? 1.6e-2 : cs.tol_default) << what;
+    if (!elliptic) {  // first-order convergence or better at every step
+      EXPECT_LT(e40, e20) << what;
+      EXPECT_LT(e160, 0.6 * e80) << what;
+    }
+    EXPECT_LT(e80, e40) << what;
+    EXPECT_LT(e160, 1.5e-3) << what;
+    if (std::getenv("WHEELSET_PRINT_FASTSIM")) std::printf("%s\n", what.c_str());
+  }
   }
   EXPECT_EQ(Fastsim().options().strips, 20);
   EXPECT_EQ(Fastsim().options().elements, 20);
@@ -123,7 +139,7 @@ TEST_F(FastsimTest, FullSlipGivesMuNInTheDirectionOfTheScaledCreepage) {
 }
 
 TEST_F(FastsimTest, EllipticBoundChangesTheCurveButNotItsLimits) {
-  const Fastsim parabolic, elliptic({20, 20, FastsimBound::elliptic});
+  const Fastsim parabolic({20, 20, FastsimBound::parabolic}), elliptic({20, 20, FastsimBound::elliptic});
   const double dxi = small * c.mu * c.N / f.f11;
   EXPECT_DOUBLE_EQ(parabolic.evaluate({dxi, 0, 0}, c).Fx, elliptic.evaluate({dxi, 0, 0}, c).Fx);
   const double xi = 1.0 * c.mu * c.N / f.f11;  // u = 1

@@ -59,10 +59,29 @@ Fastsim::Fastsim(const FastsimOptions& options) : options_(options) {
   bound_integral_ = integral;
 }
 
+Flexibilities blended_flexibilities(const Flexibilities& L, const Creepage& s, const ContactInput& c,
+                                    const KalkerCoefficients& k) {
+  constexpr double pi = std::numbers::pi, mm = 1e3;  // CONTACT's length unit: the weight mixes xi^2 and phi^2
+  const double a = c.a * mm, b = c.b * mm, G = c.elastic.G / (mm * mm), phi = s.phi / mm;  // mm, N/mm^2, 1/mm
+  const double l[3] = {L.L1 * 1e9, L.L2 * 1e9, L.L3 * 1e9};                                // mm^3/N
+  const double xi2 = s.xi * s.xi, eta2 = s.eta * s.eta, sp = phi * (pi * a * a / 4) / (8 * a / 3);
+  const double den = xi2 / l[0] + eta2 / l[1] + sp * sp / l[2];
+  if (!(den > 0)) return L;
+  const double Lc = (xi2 + eta2 + sp * sp) / den;
+  const double cc = std::sqrt(a * b), muN = c.mu * c.N;
+  const double s_xi = muN / (cc * cc * G * k.C11), s_eta = muN / (cc * cc * G * k.C22),
+               s_phi = muN / (cc * cc * cc * G * k.C23);
+  const double r = std::sqrt((xi2 + eta2 + phi * phi) / (s_xi * s_xi + s_eta * s_eta + s_phi * s_phi));
+  const double w = std::min(1.0, r / 3.0);
+  auto blend = [&](double li) { return 1e-9 * ((1 - w) * li + w * Lc); };
+  return {blend(l[0]), blend(l[1]), blend(l[2])};
+}
+
 CreepForce Fastsim::evaluate(const Creepage& s, const ContactInput& c) const {
   if (c.N <= 0) return {};
-  return evaluate_with_flexibilities(
-      s, c, fastsim_flexibilities(c.a, c.b, c.elastic.G, kalker_of(c)));
+  const KalkerCoefficients k = kalker_of(c);
+  const Flexibilities L = fastsim_flexibilities(c.a, c.b, c.elastic.G, k);
+  return evaluate_with_flexibilities(s, c, options_.blend ? blended_flexibilities(L, s, c, k) : L);
 }
 
 namespace {

@@ -14,8 +14,8 @@
 // As implemented. Contact ellipse |x| <= a(y) = a sqrt(1 - y^2/b^2), |y| <= b; rolling carries material from
 // the leading edge x = +a(y) to the trailing edge x = -a(y); tractions p are those on the wheel.
 //   L1 = 8a / (3 C11 G),  L2 = 8a / (3 C22 G),  L3 = pi a^2 / (4 sqrt(ab) C23 G)          [m/Pa]
-//   traction bound g = mu p_n,  p_n = p0 (1 - x^2/a^2 - y^2/b^2)        (parabolic, [K82]; default)
-//                               p_n = p0 sqrt(1 - x^2/a^2 - y^2/b^2)    (elliptic = Hertz, option)
+//   traction bound g = mu p_n,  p_n = p0 (1 - x^2/a^2 - y^2/b^2)        (parabolic, [K82]; option)
+//                               p_n = p0 sqrt(1 - x^2/a^2 - y^2/b^2)    (elliptic = Hertz, default)
 //   p0 chosen so that the discrete integral of p_n over the grid equals N exactly (so |F| <= mu N holds exactly).
 //   Strip j (of ny) is centred at y_j = -b + (j + 1/2) 2b/ny and has width dy = 2b/ny; it is divided into nx
 //   elements of length dx = 2 a(y_j)/nx with centres x_k = a(y_j) - (k - 1/2) dx, k = 1..nx. The traction is
@@ -53,13 +53,17 @@ enum class FastsimBound {
   elliptic,   ///< p_n proportional to sqrt(1 - x^2/a^2 - y^2/b^2) (Hertz)
 };
 
-/// Options of FASTSIM. The defaults (20 x 20) keep the discretisation error of the forces at or below about 0.4 %
-/// for translational creepage and 1 % with large spin, at about 2 microseconds per evaluation
-/// (convergence table in docs/creep_laws.md).
+/// Options of FASTSIM. The default grid (20 x 20) keeps the discretisation error of the forces at or below about
+/// 1.5 % (elliptic bound; 0.4 % parabolic) for translational creepage and 1 % with large spin, at about 2
+/// microseconds per evaluation (convergence table in docs/creep_laws.md). The default bound is the elliptic one:
+/// against the exact theory (CONTACT) it is nearer on both published series (docs/creep_laws.md).
 struct FastsimOptions {
   int strips = 20;    ///< number of strips across the contact, lateral direction y [-], 1 <= strips <= 10000
   int elements = 20;  ///< number of elements along each strip, rolling direction x [-], 1 <= elements <= 10000
-  FastsimBound bound = FastsimBound::parabolic;  ///< shape of the traction bound [-], parabolic or elliptic
+  FastsimBound bound = FastsimBound::elliptic;  ///< shape of the traction bound [-], parabolic or elliptic
+  /// Blend the three flexibilities towards one combined flexibility as the creepage grows (CONTACT's simpflex,
+  /// blended_flexibilities): false keeps Kalker's three.
+  bool blend = false;
 };
 
 /// Throws InputError naming the option if o is outside the ranges documented in FastsimOptions.
@@ -73,6 +77,17 @@ struct Flexibilities {
 };
 /// Flexibilities for semi-axes a, b [m] (> 0), combined shear modulus G [Pa] and Kalker's coefficients.
 Flexibilities fastsim_flexibilities(double a, double b, double G, const KalkerCoefficients& k);
+
+/// The flexibilities blended towards one as the creepage grows (Vollebregt's CONTACT, m_hertz.f90 simpflex; the
+/// equations in docs/creep_laws.md): with c = sqrt(ab), the combined flexibility
+///   L_c = (xi^2 + eta^2 + (phi f)^2) / (xi^2/L1 + eta^2/L2 + (phi f)^2/L3),  f = (pi a^2/4) / (8a/3),
+/// the creepage measured against the creepages that saturate the linear theory,
+///   r = sqrt((xi^2 + eta^2 + phi^2) / (s_xi^2 + s_eta^2 + s_phi^2)),
+///   s_xi = mu N / (c^2 G C11), s_eta = mu N / (c^2 G C22), s_phi = mu N / (c^3 G C23),
+/// and the weight w = min(1, r / 3): L_i <- (1 - w) L_i + w L_c. (CONTACT sums xi^2 and phi^2 in its units, mm and
+/// 1/mm; the same here in mm so that the weight equals CONTACT's.) Zero creepage: the three unchanged.
+Flexibilities blended_flexibilities(const Flexibilities& L, const Creepage& s, const ContactInput& c,
+                                    const KalkerCoefficients& k);
 
 class Fastsim final : public CreepLaw {
  public:
