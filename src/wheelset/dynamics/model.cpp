@@ -237,6 +237,30 @@ double WheelsetModel::contact_position(int k, const double* x) const {
   return g.sample_y[k];
 }
 
+namespace {
+
+// The outcome of a unilateral strike of wheel k from the contacts it leaves closed (0 the tread of wheel k, 1 its
+// flange, 2 the other wheel's tread); closed: not opening after the impact (with restitution a struck contact
+// carries an impulse and still opens).
+void classify_strike(const ImpactSolution& sol, int k, WheelsetModel::JumpImpact& out) {
+  using R = WheelsetModel::JumpImpact::Result;
+  out.impulse = {sol.impulse(0), sol.impulse(1), sol.impulse(2)};
+  out.separation = {sol.normal_after(0), sol.normal_after(1), sol.normal_after(2)};
+  const double vtol = 1e-9 * std::max(1.0, sol.normal_after.cwiseAbs().maxCoeff());
+  const bool tread_on = sol.normal_after(0) <= vtol, flange_on = sol.normal_after(1) <= vtol,
+             other_on = sol.normal_after(2) <= vtol;
+  if (!other_on || (!tread_on && !flange_on)) {
+    out.result = R::lift;
+    out.lifting_wheel = other_on ? k : 1 - k;
+  } else if (tread_on && flange_on) {
+    out.result = R::two_point;
+  } else {
+    out.result = flange_on ? R::flange : R::tread;
+  }
+}
+
+}  // namespace
+
 WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x) const {
   return jump_impact(k, x, k == 0 ? limits_.flange_onset_left : limits_.flange_onset_right, config_.contact.two_point);
 }
@@ -325,13 +349,7 @@ WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x, double y_
     // with restitution): its active set decides the mode. A contact that opens with a positive separation velocity
     // leaves; a wheel left with no closed contact lifts (the rigid model stops).
     const ImpactSolution sol = unilateral_impact(M, Wn, qd, config_.contact.restitution);
-    out.impulse = {sol.impulse(0), sol.impulse(1), sol.impulse(2)};
-    out.separation = {sol.normal_after(0), sol.normal_after(1), sol.normal_after(2)};
-    out.solved = sol.solved;
-    const double vtol = 1e-9 * std::max(1.0, sol.normal_after.cwiseAbs().maxCoeff());
-    // Closed: not opening after the impact (with restitution a struck contact carries an impulse and still opens).
-    auto closed = [&](int c) { return sol.normal_after(c) <= vtol; };
-    const bool tread_on = closed(0), flange_on = closed(1), other_on = closed(2);
+    classify_strike(sol, k, out);
     auto independent = [&](const Eigen::VectorXd& q) {  // (y', psi'[, y_rL', y_rR']) of Q'
       Eigen::VectorXd w(nv);
       w(0) = q(0);
@@ -339,24 +357,13 @@ WheelsetModel::JumpImpact WheelsetModel::jump_impact(int k, double* x, double y_
       if (flex) w.tail(2) = q.tail(2);
       return w;
     };
-    if (!other_on || (!tread_on && !flange_on)) {
-      out.result = JumpImpact::Result::lift;
-      out.lifting_wheel = other_on ? k : 1 - k;
-      v = independent(sol.velocity);
-      out.energy_lost = sol.energy_lost;
-    } else if (tread_on && flange_on) {
-      out.result = JumpImpact::Result::two_point;
-    } else {
-      out.result = flange_on ? JumpImpact::Result::flange : JumpImpact::Result::tread;
-    }
-    const double e = config_.contact.restitution;
-    if (out.result != JumpImpact::Result::lift && e > 0) {  // the bounce: Newton's law, velocities from the LCP
+    if (out.result == JumpImpact::Result::lift || config_.contact.restitution > 0) {  // Newton's law: the LCP's
       v = independent(sol.velocity);
       out.energy_lost = sol.energy_lost;
     } else if (out.result == JumpImpact::Result::two_point) {  // plastic: the projection onto the contact set
       v = v2;
       out.energy_lost = T0 - 0.5 * q2.dot(M * q2);
-    } else if (out.result != JumpImpact::Result::lift) {
+    } else {
       const Eigen::MatrixXd J = jac(out.result == JumpImpact::Result::flange ? flange : tread);
       v = project(J);
       const Eigen::VectorXd qp = J * v;

@@ -133,7 +133,6 @@ class WheelsetModel {
     std::array<double, 3> impulse{}; ///< two-point allowed: the normal impulses of the striking wheel's tread and
                                      ///< flange and of the other wheel's tread [N s] (dynamics/impact.hpp)
     std::array<double, 3> separation{};  ///< the same contacts' normal velocities after it [m/s], > 0 opening
-    bool solved = true;              ///< the unilateral impact found a consistent outcome
     /// strike = lock: the strike locked two-point contact although the tread impulse would pull (the neglect)
     bool hop = false;
   };
