@@ -187,17 +187,23 @@ def wheel_climb_run(s):
            "(wheel loads 292,410 N).")
 
 
+def paper_runs(s, prefix, what, overrides):
+    """The paper's three runs (cg load at 30 and 35 m/s, wheel loads at 110 m/s) with other settings: each run's
+    summary in s.r[f"{prefix}_{v}"], its folder returned by speed."""
+    folders = {}
+    for v, case in ((30, CG), (35, CG), (110, WL)):
+        folders[v] = s.path(f"{prefix}_{v}")
+        speed = ["--set", f"simulation.speed={v}"] if case == CG else []
+        s.r[f"{prefix}_{v}"] = s.tool(f"run at {v} m/s, {what}", ["run", case, "--out", folders[v]] + speed + overrides
+                                      + s.end_time(4.0 if case == CG else 2.0))
+    return folders
+
+
 def no_impulse_runs(s):
     """4b. The paper's derailment predictions and the flange strike without impulse (docs/model.md §10): one
     contact per wheel, and the contact crosses the tread -> flange kink with y' and psi' unchanged."""
-    noimp = {}
-    for v, case in ((30, CG), (35, CG), (110, WL)):
-        folder = s.path(f"no_impulse_{v}")
-        speed = ["--set", f"simulation.speed={v}"] if case == CG else []
-        s.r[f"no_impulse_{v}"] = s.tool(f"run at {v} m/s, flange strike without impulse",
-                                        ["run", case, "--out", folder] + speed + NO_IMPULSE
-                                        + s.end_time(4.0 if case == CG else 2.0))
-        noimp[v], _ = read_csv(os.path.join(folder, "timeseries.csv"))
+    folders = paper_runs(s, "no_impulse", "flange strike without impulse", NO_IMPULSE)
+    noimp = {v: read_csv(os.path.join(f, "timeseries.csv"))[0] for v, f in folders.items()}
     runs = s.data["runs"]
     fig, axs = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     run_figures.no_impulse(axs, runs, noimp, {v: s.r[f"no_impulse_{v}"]["termination"] for v in runs})
@@ -210,11 +216,7 @@ def no_impulse_runs(s):
 def unilateral_runs(s):
     """4c. The flange strike as a unilateral impact (docs/model.md §5.6): impulses >= 0 at the striking wheel's tread
     and flange and the other wheel's tread; the rigid model ends where the strike leaves a wheel no contact."""
-    for v, case in ((30, CG), (35, CG), (110, WL)):
-        speed = ["--set", f"simulation.speed={v}"] if case == CG else []
-        s.r[f"unilateral_{v}"] = s.tool(f"run at {v} m/s, unilateral flange strike",
-                                        ["run", case, "--out", s.path(f"unilateral_{v}")] + speed + UNILATERAL
-                                        + s.end_time(4.0 if case == CG else 2.0))
+    paper_runs(s, "unilateral", "unilateral flange strike", UNILATERAL)
 
 
 def steady_steering(s):

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "contact_spin_example.hpp"
 #include "test_util.hpp"
 #include "wheelset/contact/fastsim.hpp"
 #include "wheelset/contact/kalker.hpp"
@@ -43,18 +44,6 @@ Reference read_reference() {
   return r;
 }
 
-// The CONTACT example: a = 8 mm, b = 4 mm, FN = 82 kN, G = 82 GPa, nu = 0.28, mu = 0.3.
-ContactInput contact_example() {
-  ContactInput c;
-  c.N = 82000;
-  c.a = 8e-3;
-  c.b = 4e-3;
-  c.elastic = Elastic::from_G_nu(8.2e10, 0.28);
-  c.mu = 0.3;
-  return c;
-}
-constexpr Creepage example_creepage{0.0, -6.25e-4, 0.625};  // CPHI = 6.25e-4 1/mm
-
 // CONTACT's value extrapolated to zero element size from its 40- and 200-element results (first order).
 double extrapolated(const std::map<std::string, double>& m, const std::string& bound) {
   const double v40 = m.at("fastsim/" + bound + "/40"), v200 = m.at("fastsim/" + bound + "/200");
@@ -63,7 +52,7 @@ double extrapolated(const std::map<std::string, double>& m, const std::string& b
 
 TEST(FastsimVsContact, KalkerFlexibilitiesEqualContactsBeforeItsBlending) {
   const Reference ref = read_reference();
-  const ContactInput c = contact_example();
+  const ContactInput c = test_fixture::contact_spin_example();
   const KalkerCoefficients k = kalker_coefficients(c.a / c.b, c.elastic.nu);
   const Flexibilities L = fastsim_flexibilities(c.a, c.b, c.elastic.G, k);
   // CONTACT's blending towards one flexibility (simpflex), in its units: mm, N, spin in 1/mm.
@@ -87,10 +76,10 @@ class FastsimVsContactBound : public ::testing::TestWithParam<FastsimBound> {};
 TEST_P(FastsimVsContactBound, ForcesEqualContactsExtrapolatedToZeroElementSize) {
   const Reference ref = read_reference();
   const std::string bound = GetParam() == FastsimBound::parabolic ? "parabolic" : "elliptic";
-  const ContactInput c = contact_example();
+  const ContactInput c = test_fixture::contact_spin_example();
   const Flexibilities L{ref.flx[0] * 1e-9, ref.flx[1] * 1e-9, ref.flx[2] * 1e-9};  // CONTACT's own
   const Fastsim fastsim({1000, 1000, GetParam()});
-  const CreepForce F = fastsim.evaluate_with_flexibilities(example_creepage, c, L);
+  const CreepForce F = fastsim.evaluate_with_flexibilities(test_fixture::contact_spin_creepage, c, L);
   const double fy = F.Fy / (c.mu * c.N), mz = F.Mz * 1e3;  // N m -> N mm
   const double fy_ref = extrapolated(ref.fy, bound), mz_ref = extrapolated(ref.mz, bound);
   EXPECT_TRUE(near_rel(fy, fy_ref, 1.5e-3)) << bound;

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <string>
 
+#include "contact_spin_example.hpp"
 #include "test_util.hpp"
 #include "wheelset/contact/fastsim.hpp"
-#include "wheelset/contact/kalker.hpp"
 
 namespace wheelset::contact {
 namespace {
@@ -27,15 +27,8 @@ Errors spin_case_exact() {
 
 Errors spin_case_errors(FastsimBound bound) {
   const Errors exact = spin_case_exact();
-  ContactInput c;
-  c.N = 82000;
-  c.a = 8e-3;
-  c.b = 4e-3;
-  c.elastic = Elastic::from_G_nu(8.2e10, 0.28);
-  c.mu = 0.3;
-  const KalkerCoefficients k = kalker_coefficients(c.a / c.b, c.elastic.nu);
-  c.kalker = &k;
-  const CreepForce F = Fastsim({20, 20, bound}).evaluate({0.0, -6.25e-4, 0.625}, c);
+  const ContactInput c = test_fixture::contact_spin_example();
+  const CreepForce F = Fastsim({20, 20, bound}).evaluate(test_fixture::contact_spin_creepage, c);
   return {F.Fy / (c.mu * c.N) / exact.fy - 1, F.Mz * 1e3 / exact.mz - 1};
 }
 
@@ -58,8 +51,6 @@ TEST(FastsimVsExact, TheDefaultEllipticBoundIsNearerTheExactTractionCurve) {
   c.b = 12.61e-3;
   c.elastic = Elastic::from_G_nu(8.2e10, 0.28);
   c.mu = 0.33;
-  const KalkerCoefficients k = kalker_coefficients(c.a / c.b, c.elastic.nu);
-  c.kalker = &k;
   double mean[2] = {0, 0}, largest[2] = {0, 0};
   int n = 0;
   for (const auto& row : test::read_rows(test::data_path("contact/contact_exact_traction_curve.txt"))) {
@@ -86,15 +77,8 @@ TEST(FastsimVsExact, BlendingTheFlexibilitiesMovesTheSpinCaseAwayFromTheExactVal
   // CONTACT's blending towards one flexibility (blended_flexibilities) with the elliptic bound: Fy -2.3 % instead
   // of -1.8 % at 1000 x 1000 (measured), which is why it is an option and not the default. Pure longitudinal
   // creepage is unchanged by it (one creepage: the combined flexibility is L1).
-  ContactInput c;
-  c.N = 82000;
-  c.a = 8e-3;
-  c.b = 4e-3;
-  c.elastic = Elastic::from_G_nu(8.2e10, 0.28);
-  c.mu = 0.3;
-  const KalkerCoefficients k = kalker_coefficients(c.a / c.b, c.elastic.nu);
-  c.kalker = &k;
-  const Creepage s{0.0, -6.25e-4, 0.625};
+  const ContactInput c = test_fixture::contact_spin_example();
+  const Creepage& s = test_fixture::contact_spin_creepage;
   const double exact = spin_case_exact().fy;
   const double plain = Fastsim({1000, 1000, FastsimBound::elliptic, false}).evaluate(s, c).Fy / (c.mu * c.N);
   const double blended = Fastsim({1000, 1000, FastsimBound::elliptic, true}).evaluate(s, c).Fy / (c.mu * c.N);
