@@ -176,7 +176,7 @@ TEST(FlangeClimb, LateralForceRiseTime) {
   in.loads.lateral_force_rate = 1e3;
   const dynamics::Frame f = dynamics::frame_of(0, 0);
   const dynamics::TrackMotion tm;
-  auto F = [&](double t) { return dynamics::applied_loads(in, {}, 1751, f, tm, t, 0, 0, 0, 0, 0).F.y(); };
+  auto F = [&](double t) { return dynamics::applied_loads(in, {}, 1751, 0.42, f, tm, t, 0, 0, 0, 0, 0, 0).F.y(); };
   EXPECT_NEAR(F(0), 0, 1e-9);
   EXPECT_NEAR(F(0.025), 40e3 + 25, 1e-6);
   EXPECT_NEAR(F(0.5), 80e3 + 500, 1e-6);

@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <thread>
 
 #include "wheelset/analysis/limit_cycle.hpp"
@@ -23,6 +25,7 @@ namespace {
 using dynamics::ElasticEvaluation;
 using dynamics::ElasticModel;
 using geometry::Pose;
+constexpr double kPi = std::numbers::pi;
 
 io::Case paper_case(std::vector<std::string> set = {}) {
   set.push_back("contact.normal=\"elastic\"");
@@ -338,41 +341,57 @@ TEST(ElasticModel, DroppedWheelsetReboundsWithItsRestitution) {
 
 // As the contact stiffness is raised, the tread phase of the paper's run (cg_load, 30 m/s, from y = 6 mm, the
 // first 0.7 s before the flange) converges to the rigid model's: y by the penetration's rate, stiffness^(-2/3)
-// (measured: 2.1e-6, 4.6e-7, 1.2e-7 m at x1, x10, x100), the normal force (44, 15, 6 N of 45 kN) more slowly.
+// (measured: 2.1e-6, 4.6e-7, 1.2e-7 m at x1, x10, x100), the normal force (44, 15, 6 N of 45 kN) more slowly. The
+// same on FRA class 4 cross level alone, whose rolling track frame (docs/model.md §5.10) moves the wheelset 2.5 mm
+// and the normal forces by 7.7 kN (measured: y 8.8e-6, 1.9e-6, 4.1e-7 m); its normal forces are compared after the
+// first 20 ms (the elastic start is at rest relative to a frame that rolls: 157 N from the rigid model at t = 0) and
+// converge as stiffness^(-1/3) (54, 29, 15 N): the cubic spline of the irregularity has a jump of its third
+// derivative at every sample (0.125 m, 4.2 ms at 30 m/s), and each rings the contact's vertical mode (600 Hz at
+// x100, seen in the samples), whose frequency rises as stiffness^(1/3): the force of the ringing falls as its inverse.
 TEST(ElasticModel, ConvergesToTheRigidModelAsTheStiffnessRises) {
-  const io::Case rc = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml");
-  const dynamics::WheelsetModel rigid(rc.model, rc.geometry, rc.track);
-  solve::SimulationOptions o = rc.simulation;
-  o.end_time = 0.7;
-  o.output_interval = 1e-3;
-  o.integrator.rtol = 1e-9;
-  o.integrator.atol.assign(5, 1e-12);
-  std::vector<double> yr, Nr;
-  solve::simulate(rigid, rc.initial, o, [&](const solve::Sample& s) {
-    yr.push_back(s.x[dynamics::kY]);
-    Nr.push_back(s.e.contact[0].N);
-  });
-  std::vector<double> dy, dN;
-  for (double k : {1.0, 10.0, 100.0}) {
-    const io::Case c = paper_case({fmt::format("contact.stiffness_scale={}", k)});
-    const ElasticModel model = model_of(c);
-    const auto s = run(model, solve::elastic_initial_vector(model, c.initial), 0.7, 1e-3, 1e-9);
-    ASSERT_EQ(s.size(), yr.size());
-    double my = 0, mN = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      my = std::max(my, std::abs(s[i].x[dynamics::eY] - yr[i]));
-      mN = std::max(mN, std::abs(s[i].e.N[0] - Nr[i]));
-      EXPECT_EQ(s[i].e.patches, 2);  // one tread patch per wheel throughout
+  const std::vector<std::string> cross_level = {"irregularity.fra_class=4", "irregularity.alignment=false",
+                                                "irregularity.profile=false", "irregularity.gauge=false"};
+  for (const auto& [irregular, N_from] : {std::pair{std::vector<std::string>{}, 0.0}, std::pair{cross_level, 0.02}}) {
+    const io::Case rc = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml", irregular);
+    const dynamics::WheelsetModel rigid(rc.model, rc.geometry, rc.track);
+    solve::SimulationOptions o = rc.simulation;
+    o.end_time = 0.7;
+    o.output_interval = 1e-3;
+    o.integrator.rtol = 1e-9;
+    o.integrator.atol.assign(5, 1e-12);
+    std::vector<double> yr, Nr;
+    solve::simulate(rigid, rc.initial, o, [&](const solve::Sample& s) {
+      yr.push_back(s.x[dynamics::kY]);
+      Nr.push_back(s.e.contact[0].N);
+    });
+    std::vector<double> dy, dN;
+    for (double k : {1.0, 10.0, 100.0}) {
+      std::vector<std::string> set = irregular;
+      set.push_back(fmt::format("contact.stiffness_scale={}", k));
+      const io::Case c = paper_case(set);
+      const ElasticModel model = model_of(c);
+      const auto s = run(model, solve::elastic_initial_vector(model, c.initial), 0.7, 1e-3, 1e-9);
+      ASSERT_EQ(s.size(), yr.size());
+      double my = 0, mN = 0;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        my = std::max(my, std::abs(s[i].x[dynamics::eY] - yr[i]));
+        if (s[i].t >= N_from) mN = std::max(mN, std::abs(s[i].e.N[0] - Nr[i]));
+        EXPECT_EQ(s[i].e.patches, 2);  // one tread patch per wheel throughout
+      }
+      dy.push_back(my);
+      dN.push_back(mN);
     }
-    dy.push_back(my);
-    dN.push_back(mN);
-  }
-  EXPECT_LT(dy[0], 5e-6);
-  EXPECT_LT(dN[0], 1e-3 * rigid.axle_load());
-  for (int i = 0; i < 2; ++i) {
-    const double rate = std::log10(dy[i] / dy[i + 1]);  // per decade of stiffness
-    EXPECT_NEAR(rate, 2.0 / 3.0, 0.1) << "y, decade " << i;
-    EXPECT_GT(dN[i] / dN[i + 1], 2.0) << "N, decade " << i;
+    const std::string what = irregular.empty() ? "smooth" : "cross level";
+    EXPECT_LT(dy[0], irregular.empty() ? 5e-6 : 2e-5) << what;
+    EXPECT_LT(dN[0], 1e-3 * rigid.axle_load()) << what;
+    for (int i = 0; i < 2; ++i) {
+      const double rate = std::log10(dy[i] / dy[i + 1]);  // per decade of stiffness
+      EXPECT_NEAR(rate, 2.0 / 3.0, 0.1) << what << ", y, decade " << i;
+      if (irregular.empty())
+        EXPECT_GT(dN[i] / dN[i + 1], 2.0) << what << ", N, decade " << i;
+      else  // each knot of the splined irregularity rings the contact (see above): stiffness^(-1/3)
+        EXPECT_NEAR(std::log10(dN[i] / dN[i + 1]), 1.0 / 3.0, 0.1) << what << ", N, decade " << i;
+    }
   }
 }
 
@@ -400,8 +419,8 @@ TEST(ElasticModel, FlangeLimitedLimitCycleConvergesToTheRigidAmplitude) {
 
 // Track irregularities (docs/model.md §5.10) on the elastic contact: the paper's 30 m/s case runs on FRA class 4 and
 // class 6 track (class 4 the rougher: larger lateral forces; its run needs the integrator's restart after a stage
-// that left the model's domain at 0.963 s, in flight after a flange strike), zero amplitude gives the smooth run to
-// the last bit, and the rigid model refuses gauge and cross level.
+// that left the model's domain, in flight after a flange strike), zero amplitude gives the smooth run to the last
+// bit, and the rigid model refuses gauge (and takes the other three).
 TEST(ElasticModel, RunsOnFraTrackAndZeroAmplitudeIsTheSmoothRun) {
   auto run = [](std::vector<std::string> set) {
     set.push_back("simulation.end_time=1.0");
@@ -421,13 +440,124 @@ TEST(ElasticModel, RunsOnFraTrackAndZeroAmplitudeIsTheSmoothRun) {
   ASSERT_EQ(c4.termination, solve::Termination::end_time) << c4.message;
   EXPECT_NE(y6, y_smooth);
   EXPECT_GT(std::max(c4.max_LV[0], c4.max_LV[1]), std::max(smooth.max_LV[0], smooth.max_LV[1]));
-  const io::Case rigid = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml", {"irregularity.fra_class=4"});
+  const std::string file = WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml";
+  const io::Case rigid = io::read_case(file, {"irregularity.fra_class=4"});
   try {
     const dynamics::WheelsetModel m(rigid.model, rigid.geometry, rigid.track);
-    FAIL() << "the rigid model took gauge and cross level";
+    FAIL() << "the rigid model took gauge";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("gauge and cross level need the elastic normal contact"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("not gauge"), std::string::npos) << e.what();
+  }
+  const io::Case no_gauge = io::read_case(file, {"irregularity.fra_class=4", "irregularity.gauge=false"});
+  EXPECT_NO_THROW(dynamics::WheelsetModel(no_gauge.model, no_gauge.geometry, no_gauge.track));
+}
+
+// The cross level rolls the track frame (docs/model.md §5.10): in flight, with no force but gravity, the wheelset's
+// absolute motion is a free fall whatever the frame does. Elastic contact, cross level 5 mm sin(2 pi s / 3 m) at
+// 30 m/s (10 Hz, 3.3 mrad, the frame's roll acceleration 13 rad/s^2: without the frame's inertial forces the cg
+// would leave the parabola by millimetres in these 60 ms), the wheelset 8 mm above its rest height and rising.
+// The absolute position of the cg (the frame's origin does not move but along the track) is a straight line
+// laterally and a parabola of acceleration -g vertically; the absolute roll phi + theta changes at a constant rate
+// (here, from the start chosen, the cg neither moves laterally nor rolls in absolute terms).
+TEST(Irregularity, InFlightUnderARollingTrackTheWheelsetFallsFreely) {
+  io::Case c = paper_case({"loads.cg_vertical=0", "simulation.speed=30"});
+  std::vector<double> s, zero;
+  std::array<std::vector<double>, 2> lat, vert;
+  for (int i = 0; i <= 400; ++i) {
+    s.push_back(0.01 * i);
+    const double cl = 5e-3 * std::sin(2 * kPi * s.back() / 3.0);
+    vert[0].push_back(0.5 * cl);
+    vert[1].push_back(-0.5 * cl);
+  }
+  lat = {std::vector<double>(s.size(), 0.0), std::vector<double>(s.size(), 0.0)};
+  c.track.set_irregularity(track::Irregularity::from_samples(s, lat, vert, "test"));
+  const ElasticModel model = model_of(c);
+  std::vector<double> x0 = solve::elastic_rest_state(model, 0.0, 0.0);
+  const double T = 0.06, r0 = model.nominal_radius(), b = c.track.rail_centre_spacing();
+  // At rest in absolute terms but for a vertical velocity: the frame rolls at theta' = V c'(0) / b_c.
+  const double theta_rate = 30 * c.track.cross_level_roll(0).d;
+  x0[dynamics::eZ] += 0.008;
+  x0[dynamics::eZd] = 0.3;
+  x0[dynamics::eYd] = (r0 + x0[dynamics::eZ]) * theta_rate;
+  x0[dynamics::ePhid] = -theta_rate;
+  const auto samples = run(model, x0, T, 1e-3, 1e-10);
+  ASSERT_GT(samples.size(), 50u);
+  std::vector<double> t, Y, Z, roll;
+  for (const auto& p : samples) {
+    ASSERT_GT(std::min(p.e.height[0], p.e.height[1]), 0) << "contact at t = " << p.t;
+    const double theta = c.track.cross_level_roll(30 * p.t).angle;
+    EXPECT_NEAR(theta, 5e-3 * std::sin(2 * kPi * 30 * p.t / 3.0) / b, 1e-7);
+    const double y = p.x[dynamics::eY], h = r0 + p.x[dynamics::eZ];
+    t.push_back(p.t);
+    Y.push_back(y * std::cos(theta) - h * std::sin(theta));
+    Z.push_back(y * std::sin(theta) + h * std::cos(theta));
+    roll.push_back(p.x[dynamics::ePhi] + theta);
+  }
+  // Second differences over equal steps: a straight line gives 0, the parabola -g dt^2.
+  const double dt = t[1] - t[0];
+  double dY = 0, dZ = 0, dR = 0, excursion = 0;
+  for (std::size_t i = 1; i + 1 < t.size(); ++i) {
+    dY = std::max(dY, std::abs(Y[i + 1] - 2 * Y[i] + Y[i - 1]) / (dt * dt));
+    dZ = std::max(dZ, std::abs((Z[i + 1] - 2 * Z[i] + Z[i - 1]) / (dt * dt) + dynamics::gravity));
+    dR = std::max(dR, std::abs(roll[i + 1] - 2 * roll[i] + roll[i - 1]) / (dt * dt));
+    excursion = std::max(excursion, std::abs(samples[i].x[dynamics::eY]));
+  }
+  EXPECT_LT(dY, 1e-3) << "m/s^2";
+  EXPECT_LT(dZ, 1e-3) << "m/s^2";
+  EXPECT_LT(dR, 1e-3) << "rad/s^2";
+  EXPECT_GT(excursion, 1e-3);  // the frame's roll moved the wheelset in its coordinates
+}
+
+// A constant cross level c tilts the rails by theta = c / b_c: the weight and the (vertical) cg load then push the
+// wheelset across the rail plane with (P + m g) sin(theta), as a lateral load of that size on level rails does.
+// Rigid and elastic contact, c = 6 mm (theta = 4 mrad, 390 N), the paper's run from y = 6 mm for 0.5 s; what
+// remains is the cos(theta) of the vertical loads (8e-6 of them).
+TEST(Irregularity, AConstantCrossLevelIsALateralLoad) {
+  const double c = 6e-3, T = 0.5;
+  for (const char* normal : {"rigid", "elastic"}) {
+    std::vector<std::string> set = {fmt::format("contact.normal=\"{}\"", normal), "simulation.speed=30",
+                                    fmt::format("simulation.end_time={}", T), "simulation.output_interval=0.01"};
+    io::Case tilted = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml", set);
+    const double theta = c / tilted.track.rail_centre_spacing();
+    const double W = tilted.model.loads.cg_vertical + tilted.model.inertia.mass * dynamics::gravity;
+    const io::Case plain = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml", set);
+    set.push_back(fmt::format("loads.lateral_force={:.17g}", -W * std::sin(theta)));
+    const io::Case level = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml", set);
+    std::vector<double> s = {-1, 0, 100, 200};
+    std::array<std::vector<double>, 2> lat, vert;
+    for (auto& l : lat) l.assign(s.size(), 0.0);
+    vert[0].assign(s.size(), 0.5 * c);
+    vert[1].assign(s.size(), -0.5 * c);
+    tilted.track.set_irregularity(track::Irregularity::from_samples(s, lat, vert, "test"));
+    auto series = [&](const io::Case& k) {
+      std::vector<std::array<double, 4>> out;  // y, psi, phi (relative to the rails), N_left
+      if (std::string(normal) == "rigid") {
+        const dynamics::WheelsetModel m(k.model, k.geometry, k.track);
+        solve::simulate(m, k.initial, k.simulation, [&](const solve::Sample& p) {
+          out.push_back({p.x[dynamics::kY], p.x[dynamics::kPsi], p.e.g.phi, p.e.contact[0].N});
+        });
+      } else {
+        const ElasticModel m(k.model, k.profiles, k.track);
+        solve::simulate_elastic(m, solve::elastic_initial_vector(m, k.initial), k.simulation,
+                                [&](const solve::ElasticSample& p) {
+                                  out.push_back({p.x[dynamics::eY], p.x[dynamics::ePsi], p.x[dynamics::ePhi], p.e.N[0]});
+                                });
+      }
+      return out;
+    };
+    const auto a = series(level), b = series(tilted), p = series(plain);
+    ASSERT_EQ(a.size(), b.size()) << normal;
+    ASSERT_EQ(p.size(), b.size()) << normal;
+    double d[4] = {0, 0, 0, 0}, effect = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      for (int k = 0; k < 4; ++k) d[k] = std::max(d[k], std::abs(b[i][k] - a[i][k]));
+      effect = std::max(effect, std::abs(b[i][0] - p[i][0]));
+    }
+    EXPECT_LT(d[0], 1e-8) << normal;
+    EXPECT_LT(d[1], 1e-8) << normal;
+    EXPECT_LT(d[2], 1e-8) << normal;
+    EXPECT_LT(d[3], 1.0) << normal;
+    EXPECT_GT(effect, 1e-5) << normal;  // the tilt moves the wheelset
   }
 }
 

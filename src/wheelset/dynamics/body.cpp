@@ -40,19 +40,23 @@ Frame frame_of(double psi, double phi) {
 
 TrackMotion track_motion(const track::Track& track, double V, double t) {
   const track::TrackPoint tp = track.at(V * t);
+  const track::Track::Roll c = track.cross_level_roll(V * t);  // zero on smooth rails
   TrackMotion m;
   m.kap = tp.curvature;
-  m.cse = std::cos(tp.cant);
-  m.sse = std::sin(tp.cant);
-  m.cant_rate = V * tp.dcant_ds;                    // d(phi_se)/dt
+  m.cse = std::cos(tp.cant + c.angle);
+  m.sse = std::sin(tp.cant + c.angle);
+  m.cant_rate = V * (tp.dcant_ds + c.d);  // d(phi_se)/dt
+  m.cant_acc = V * V * c.dd;
+  m.cross_level = c.angle;
   const double kV_rate = V * V * tp.dcurvature_ds;  // d(kappa V)/dt at constant V
   m.omega_T = Vector3d(m.cant_rate, m.kap * V * m.sse, -m.kap * V * m.cse);
   m.omega_Tz_rate = -kV_rate * m.cse + m.kap * V * m.sse * m.cant_rate;  // d(omega_T,z)/dt
   return m;
 }
 
-AppliedLoads applied_loads(const Inputs& in, const Suspension& S, double m, const Frame& f, const TrackMotion& tm,
-                           double t, double y, double yd, double z, double psid, double phid) {
+AppliedLoads applied_loads(const Inputs& in, const Suspension& S, double m, double r0, const Frame& f,
+                           const TrackMotion& tm, double t, double y, double yd, double z, double zd, double psid,
+                           double phid) {
   const double V = in.speed;
   const Vector3d e3(0, 0, 1);
   AppliedLoads a;
@@ -63,7 +67,9 @@ AppliedLoads applied_loads(const Inputs& in, const Suspension& S, double m, cons
   a.F = Vector3d(0, L.lateral_force * rise + L.lateral_force_rate * t, 0);
   a.M = L.yaw_moment * (e3 - e3.dot(f.e2p) * f.e2p);
   if (L.mode == LoadMode::cg) {  // a constant vertical load at the cg is conservative: potential P z
-    a.F.z() -= L.cg_vertical;
+    // Vertical in the design track frame: the body above does not roll with the cross level of the rails.
+    a.F.y() -= L.cg_vertical * std::sin(tm.cross_level);
+    a.F.z() -= L.cg_vertical * std::cos(tm.cross_level);
     a.P_potential = L.cg_vertical * z;
   } else {
     const double P[2] = {L.wheel_left, L.wheel_right};
@@ -91,8 +97,11 @@ AppliedLoads applied_loads(const Inputs& in, const Suspension& S, double m, cons
     }
   }
   // Gravity and the track frame's centripetal acceleration (docs/model.md §12.1, §12.9).
-  a.g_lat = m * (tm.kap * V * V * tm.cse - gravity * tm.sse);
-  a.g_vert = -m * (tm.kap * V * V * tm.sse + gravity * tm.cse);
+  // The frame's roll about x_T at w = cant_rate: the inertial forces -m (w' x rho + 2 w x rho' + w x (w x rho)) on
+  // the cg at rho = (0, y, r0 + z) (§12.9).
+  const double w = tm.cant_rate, wd = tm.cant_acc, h = r0 + z;
+  a.g_lat = m * (tm.kap * V * V * tm.cse - gravity * tm.sse + wd * h + 2 * w * zd + w * w * y);
+  a.g_vert = -m * (tm.kap * V * V * tm.sse + gravity * tm.cse + wd * y + 2 * w * yd - w * w * h);
   return a;
 }
 

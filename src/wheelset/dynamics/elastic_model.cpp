@@ -83,7 +83,7 @@ bool ElasticModel::evaluate(const Inputs& in, double t, const double* x, double*
   const double psi = x[ePsi], psid = x[ePsid], beta = x[eBeta];
   const TrackMotion tm = track_motion(track_, V, t);
   const Frame f = frame_of(psi, phi);
-  const AppliedLoads ext = applied_loads(in, config_.suspension, m, f, tm, t, y, yd, z, psid, phid);
+  const AppliedLoads ext = applied_loads(in, config_.suspension, m, r0_, f, tm, t, y, yd, z, zd, psid, phid);
   const Vector3d e3(0, 0, 1);
   const double omega2 = V / r0_ + beta;
   const Vector3d omega_F = tm.omega_T + psid * e3 + phid * f.e1;
@@ -102,9 +102,9 @@ bool ElasticModel::evaluate(const Inputs& in, double t, const double* x, double*
   for (int i = 0; i < 2; ++i) {
     const core::Side side = core::side_of(i);
     const double s = i == 0 ? 1.0 : -1.0;
-    // The rail's place: its irregularity (docs/model.md §5.10) and, on flexible rails, its deflection from there;
-    // its velocity (0, v_y, v_z) from both.
-    const track::RailOffset irr = track_.irregularity().at(i, V * t);
+    // The rail's place in the track frame (rolled by the cross level): its irregularity (docs/model.md §5.10) and,
+    // on flexible rails, its deflection from there; its velocity (0, v_y, v_z) from both.
+    const track::RailOffset irr = track_.rail(i, V * t);
     const double rail_vy = yrd[i] + V * irr.dy, rail_vz = V * irr.dz;
     pose.y = y - yr[i] - irr.y;
     pose.h = r0_ + z - irr.z;
@@ -204,7 +204,8 @@ bool ElasticModel::evaluate(const Inputs& in, double t, const double* x, double*
   e.spin_rate = omega2;
   e.ydd = (F.y() + ext.g_lat) / m;
   e.zdd = (F.z() + ext.g_vert) / m;
-  e.phidd = (M.dot(f.e1) - Ix * psid_e * psid_e * f.sph * f.cph + Iy_gyro * omega2 * psid_e * f.cph) / Ix;
+  e.phidd = (M.dot(f.e1) - Ix * psid_e * psid_e * f.sph * f.cph + Iy_gyro * omega2 * psid_e * f.cph) / Ix -
+            tm.cant_acc * f.cps;
   e.psidd = in.loads.hold_yaw ? 0.0
                                : (M.dot(f.e3p) + 2 * Iz * psid_e * phid_e * f.sph - Iy_gyro * omega2 * phid_e -
                                   Iz * f.cph * tm.omega_Tz_rate) / (Iz * f.cph);

@@ -41,14 +41,15 @@ WheelsetModel::WheelsetModel(ModelConfig config, std::shared_ptr<const GeometryS
   check_body(config_);
   irregular_ = !track_.irregularity().empty();
   if (irregular_) {
-    // The constraint z(u, psi), phi(u, psi) of the contact table holds the rails at their design gauge and level:
-    // it takes their common displacement (alignment, profile), not a displacement of one rail against the other.
+    // The constraint z(u, psi), phi(u, psi) of the contact table holds the rails at their design gauge: it takes the
+    // rails' common displacement (alignment, profile) and the cross level (the track frame's roll, track_motion),
+    // not a lateral displacement of one rail against the other.
     const track::Irregularity& irr = track_.irregularity();
-    if (irr.samples(0) != irr.samples(1) || irr.samples(2) != irr.samples(3))
+    if (irr.samples(0) != irr.samples(1))
       throw InputError(fmt::format(
-          "track irregularity {}: the rigid constraint model (contact.normal = \"rigid\") takes only the rails' "
-          "common displacement (alignment and profile); gauge and cross level need the elastic normal contact "
-          "(contact.normal = \"elastic\"), or set irregularity.gauge = false and irregularity.cross_level = false "
+          "track irregularity {}: the rigid constraint model (contact.normal = \"rigid\") takes alignment, profile "
+          "and cross level, not gauge: its contact table holds the rails at their design gauge; gauge needs the "
+          "elastic normal contact (contact.normal = \"elastic\"), or set irregularity.gauge = false "
           "(docs/model.md §5.10)",
           irr.describe()));
   }
@@ -229,7 +230,7 @@ RailShift WheelsetModel::rail_shift(double t) const {
   RailShift r;
   if (!irregular_) return r;
   const double V = inputs_.speed;
-  const track::RailOffset o = track_.irregularity().at(0, V * t);  // both rails alike (the constructor checks)
+  const track::RailOffset o = track_.rail(0, V * t);  // both rails alike (the constructor checks)
   r.a = o.y;
   r.ad = V * o.dy;
   r.add = V * V * o.ddy;
@@ -617,8 +618,8 @@ bool WheelsetModel::kinematics(const double* x, Evaluation& e, Work& w) const {
 // External loads other than the contacts (force and moment about the cg, in the track frame), the primary
 // suspension, gravity with the track frame's centripetal acceleration, and the frame rates with the track's.
 void WheelsetModel::applied_loads(Work& w) const {
-  const AppliedLoads a = dynamics::applied_loads(*w.in, config_.suspension, config_.inertia.mass, w.f, w.tm, w.t,
-                                                 w.y, w.yd, w.z, w.psid, w.phid);
+  const AppliedLoads a = dynamics::applied_loads(*w.in, config_.suspension, config_.inertia.mass, r0_, w.f, w.tm, w.t,
+                                                 w.y, w.yd, w.z, w.zd, w.psid, w.phid);
   w.F_ext = a.F;
   w.M_ext = a.M;
   w.P_potential = a.P_potential;
@@ -692,7 +693,8 @@ void WheelsetModel::assemble(const Evaluation& e, Work& w) const {
   b0 = Vec::Zero(n);
   b0(0) = w.F_ext.y() + w.g_lat - (w.has_ydd ? 0.0 : m * w.ydd_known);
   b0(1) = w.F_ext.z() + w.g_vert - m * w.Qz;
-  b0(2) = w.M_ext.dot(f.e1) - Ix * psid_e * psid_e * sph * cph + Iy_gyro * omega2 * psid_e * cph - Ix * w.Qphi;
+  b0(2) = w.M_ext.dot(f.e1) - Ix * psid_e * psid_e * sph * cph + Iy_gyro * omega2 * psid_e * cph -
+          Ix * (w.Qphi + w.tm.cant_acc * f.cps);
   b0(3) = w.M_ext.dot(f.e3p) + 2 * Iz * psid_e * phid_e * sph - Iy_gyro * omega2 * phid_e - Iz * cph * w.omega_Tz_rate;
   if (flex)
     for (int i = 0; i < 2; ++i) b0(4 + i) = -config_.rails.damping * w.yrd[i] - config_.rails.stiffness * w.yr[i];

@@ -132,7 +132,7 @@ track::Track read_track(Section& s) {
   }
   s.finish();
   try {
-    return track::Track(std::move(segs));
+    return track::Track(std::move(segs), spacing);
   } catch (const InputError& e) {
     s.fail("segment", e.what());
   }

@@ -22,8 +22,7 @@ std::vector<double> elastic_rest_state(const ElasticModel& model, double y, doub
   // The starting guess: both lowest gaps closed, then 0.1 mm deeper (each against its rail, irregularities at s = 0
   // included).
   const geometry::GapSearch& gaps = model.gaps();
-  const track::Irregularity& irr = model.track().irregularity();
-  const track::RailOffset rl = irr.at(0, 0.0), rr = irr.at(1, 0.0);
+  const track::RailOffset rl = model.track().rail(0, 0.0), rr = model.track().rail(1, 0.0);
   const geometry::WheelGap gl = gaps.find(core::Side::left, {y - rl.y, model.nominal_radius() - rl.z, 0, psi});
   const geometry::WheelGap gr = gaps.find(core::Side::right, {y - rr.y, model.nominal_radius() - rr.z, 0, psi});
   if (gl.count == 0 || gr.count == 0)
@@ -64,8 +63,7 @@ std::vector<double> elastic_rest_state(const ElasticModel& model, double y, doub
 std::vector<double> elastic_initial_vector(const ElasticModel& model, const InitialState& s) {
   // The initial state is relative to the rails at s = 0: on irregular track the wheelset starts displaced, yawed
   // and moving with the rails' mean (alignment) there.
-  const track::Irregularity& irr = model.track().irregularity();
-  const track::RailOffset rl = irr.at(0, 0.0), rr = irr.at(1, 0.0);
+  const track::RailOffset rl = model.track().rail(0, 0.0), rr = model.track().rail(1, 0.0);
   const double a = 0.5 * (rl.y + rr.y), da = 0.5 * (rl.dy + rr.dy), V = model.inputs().speed;
   std::vector<double> x = elastic_rest_state(model, require_finite(s.y, "initial lateral displacement", "m") + a,
                                              require_finite(s.psi, "initial yaw", "rad") + da, s.beta);

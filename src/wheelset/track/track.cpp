@@ -9,7 +9,9 @@
 
 namespace wheelset::track {
 
-Track::Track(std::vector<Segment> segments) : segments_(std::move(segments)) {
+Track::Track(std::vector<Segment> segments, double rail_centre_spacing)
+    : segments_(std::move(segments)), rail_centre_spacing_(rail_centre_spacing) {
+  require_positive(rail_centre_spacing_, "rail-centre spacing", "m");
   double s = 0, k = 0, c = 0;
   for (std::size_t i = 0; i < segments_.size(); ++i) {
     const Segment& g = segments_[i];
@@ -54,6 +56,23 @@ TrackPoint Track::at(double s) const {
   t.dcurvature_ds = (p.k1 - p.k0) / L;
   t.dcant_ds = (p.c1 - p.c0) / L;
   return t;
+}
+
+Track::Roll Track::cross_level_roll(double s) const {
+  if (irregularity_.empty()) return {};
+  const RailOffset l = irregularity_.at(0, s), r = irregularity_.at(1, s);
+  const double b = rail_centre_spacing_;
+  return {(l.z - r.z) / b, (l.dz - r.dz) / b, (l.ddz - r.ddz) / b};
+}
+
+RailOffset Track::rail(int i, double s) const {
+  if (irregularity_.empty()) return {};
+  const RailOffset l = irregularity_.at(0, s), r = irregularity_.at(1, s);
+  RailOffset o = i == 0 ? l : r;
+  o.z = 0.5 * (l.z + r.z);
+  o.dz = 0.5 * (l.dz + r.dz);
+  o.ddz = 0.5 * (l.ddz + r.ddz);
+  return o;
 }
 
 std::vector<double> Track::breakpoints() const {

@@ -34,8 +34,9 @@ class Track {
  public:
   /// Tangent track (no segments).
   Track() = default;
-  /// Throws InputError for a non-positive length, negative radius or cant, or a tangent with a radius.
-  explicit Track(std::vector<Segment> segments);
+  /// Throws InputError for a non-positive length, negative radius or cant, or a tangent with a radius, or a
+  /// non-positive rail-centre spacing (the lever of the cross level, [m]).
+  explicit Track(std::vector<Segment> segments, double rail_centre_spacing = 1.5);
 
   /// Geometry at station s [m]; before the first segment and after the last, the end values hold.
   TrackPoint at(double s) const;
@@ -48,6 +49,17 @@ class Track {
   /// The rails' irregularities (empty: smooth rails).
   const Irregularity& irregularity() const { return irregularity_; }
   void set_irregularity(Irregularity i) { irregularity_ = std::move(i); }
+  double rail_centre_spacing() const { return rail_centre_spacing_; }
+
+  /// The roll of the rail pair by the cross level c at station s (docs/model.md §5.10): angle c / b_c [rad] with
+  /// b_c the rail-centre spacing, and its s-derivatives [rad/m], [rad/m^2]. Zero on smooth rails.
+  struct Roll {
+    double angle = 0, d = 0, dd = 0;
+  };
+  Roll cross_level_roll(double s) const;
+  /// Rail i's (0 left, 1 right) irregular displacement in the track frame rolled by the cross level: lateral
+  /// y_i = a +- g/2, vertical the profile v (the same for both rails; the cross level is the frame's roll).
+  RailOffset rail(int i, double s) const;
 
  private:
   struct Piece {
@@ -57,6 +69,7 @@ class Track {
   std::vector<Segment> segments_;
   std::vector<Piece> pieces_;
   double length_ = 0;
+  double rail_centre_spacing_ = 1.5;
   Irregularity irregularity_;
 };
 
