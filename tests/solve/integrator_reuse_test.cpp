@@ -1,5 +1,5 @@
-// What the integrator keeps from one call to the next: the last right-hand side (asked for again by ARKODE's
-// dense output at every output time of a step) until a reset, and the last step, with which it restarts.
+// What output times cost the integrator (nothing: its dense output needs no evaluation), that a reset starts the
+// system afresh, and that a restart continues with the last step.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,8 +27,10 @@ struct CountingOscillator : OdeSystem {
   }
 };
 
-TEST(IntegratorReuse, OutputTimesWithinAStepShareOneEvaluationOfTheInterpolant) {
-  // Steps of about 0.1 s, outputs every 0.001 s: ARKODE asks for f at the same point of the step at each of them.
+TEST(IntegratorReuse, OutputTimesCostNoEvaluation) {
+  // Steps of about 0.1 s, outputs every 0.001 s: the cubic Hermite dense output uses the states and derivatives at
+  // the step's ends only, so the system sees the method's stages and nothing else (RKF45: 6 per step; measured 254
+  // evaluations in 42 steps). ARKODE's default degree 4 for this method evaluates once more per step with output.
   CountingOscillator sys;
   IntegratorOptions opt;
   opt.rtol = 1e-6;
@@ -42,13 +44,12 @@ TEST(IntegratorReuse, OutputTimesWithinAStepShareOneEvaluationOfTheInterpolant) 
   }
   const IntegratorCounts c = in.counts();
   EXPECT_LT(c.steps, 100);
-  // ARKODE counts 2000 evaluations for the outputs alone; about one per step reaches the system.
-  EXPECT_GT(c.rhs_evaluations, 2000);
-  EXPECT_LT(sys.calls, 8 * (c.steps + c.failed_steps) + 10);
+  EXPECT_EQ(sys.calls, c.rhs_evaluations);
+  EXPECT_LE(sys.calls, 6 * (c.steps + c.failed_steps) + 6);
 }
 
 TEST(IntegratorReuse, AResetForgetsTheLastRightHandSide) {
-  // After a reset the system may be another (a contact switch): a point evaluated before must be evaluated again.
+  // After a reset the system may be another (a contact switch): the integration goes on with it from the reset state.
   CountingOscillator sys;
   Integrator in(sys, {}, 0.0, {1.0, 0.0});
   std::vector<double> x;

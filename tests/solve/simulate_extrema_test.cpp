@@ -20,9 +20,12 @@ SimulationResult run(const std::string& file, std::vector<std::string> set, std:
 }
 
 // The extrema come from every accepted step (its end and midpoint) and every event, so a coarse output interval
-// does not lose them. The runs differ only through the output evaluations' effect on the normal-force iteration's
-// starting guesses, i.e. within the integration tolerance: measured 2e-6 (L/V), 1e-9 (y), 2e-7 (N) relative.
-void expect_extrema_independent_of_output(const std::string& file, std::vector<std::string> set) {
+// does not lose them. The runs differ through the output evaluations' effect on the normal-force iteration's
+// starting guesses, and so on the steps, i.e. within the integration tolerance (the paper's run: measured 2e-6
+// (L/V), 1e-9 (y), 2e-7 (N) relative), and, at the events, through the cubic Hermite dense output the state at an
+// event comes from: its error grows with the step, which a coarse output lets grow (the flexible rails: see below).
+void expect_extrema_independent_of_output(const std::string& file, std::vector<std::string> set,
+                                          double LV_tolerance = 1e-4) {
   std::vector<std::string> fine = set, coarse = set;
   fine.push_back("simulation.output_interval=0.002");
   coarse.push_back("simulation.output_interval=1.0");
@@ -30,7 +33,7 @@ void expect_extrema_independent_of_output(const std::string& file, std::vector<s
   ASSERT_EQ(a.termination, b.termination);
   EXPECT_NEAR(b.max_abs_y, a.max_abs_y, 1e-5 * a.max_abs_y);
   for (int w = 0; w < 2; ++w) {
-    EXPECT_NEAR(b.max_LV[w], a.max_LV[w], 1e-4 * a.max_LV[w]) << w;
+    EXPECT_NEAR(b.max_LV[w], a.max_LV[w], LV_tolerance * a.max_LV[w]) << w;
     EXPECT_NEAR(b.min_N[w], a.min_N[w], 1e-4 * a.min_N[w]) << w;
   }
 }
@@ -40,8 +43,12 @@ TEST(Extrema, ThePaperRunAt30MetresPerSecondGivesTheSameExtremaAtAnyOutputInterv
   expect_extrema_independent_of_output("/cases/haque1996/cg_load.toml", {});
 }
 
+// On flexible rails the largest L/V is a flange strike's, set by the state at the event: with 1 s between outputs
+// it lies 1.6e-4 above the converged value (0.197984, from rtol 1e-10), 2.8e-5 with 0.5 s and within 6e-6 from
+// 0.3 s down to 1 ms. (ARKODE's default quartic dense output kept it within 1e-5, but gave samples of long steps
+// 15 um off in y and 0.047 in L/V on the paper's run: solve/integrator.cpp.)
 TEST(Extrema, TheFlexibleRailExampleGivesTheSameExtremaAtAnyOutputInterval) {
-  expect_extrema_independent_of_output("/cases/examples/flexible_rails.toml", {"simulation.end_time=2"});
+  expect_extrema_independent_of_output("/cases/examples/flexible_rails.toml", {"simulation.end_time=2"}, 3e-4);
 }
 
 TEST(Extrema, TheMaximumLateralDisplacementIsTheFlangeClearanceInTheFlangeToFlangeCycle) {

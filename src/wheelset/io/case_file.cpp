@@ -9,6 +9,8 @@
 #include "wheelset/contact/creep_law.hpp"
 #include "wheelset/core/error.hpp"
 #include "wheelset/dynamics/elastic_model.hpp"
+#include "wheelset/dynamics/table_geometry.hpp"
+#include "wheelset/io/table_cache.hpp"
 #include "wheelset/io/toml_reader.hpp"
 
 namespace wheelset::io {
@@ -223,8 +225,9 @@ namespace {
 // Everything a geometry is built from, as text (numbers in hexadecimal floating point: exact): the table file, or
 // the profiles' curves, the set-up, the clearance to solve for and the search options, and the elastic constants.
 // Every field of GeometryDescription must be in it.
-std::string fingerprint(const GeometryDescription& d, const contact::Elastic& e) {
-  std::string k = fmt::format("table {}\nelastic {:a} {:a} {:a}\n", d.table.string(), e.G, e.nu, e.E_star);
+// The part that defines the placed profiles and the contact table (the disk cache's key, io/table_cache.hpp).
+std::string geometry_key(const GeometryDescription& d) {
+  std::string k = fmt::format("table {}\n", d.table.string());
   auto out = std::back_inserter(k);
   auto profile = [&](const profile::Profile& p) {
     fmt::format_to(out, "profile {} {:a}\n", static_cast<int>(p.kind()), p.flange_back());
@@ -251,6 +254,10 @@ std::string fingerprint(const GeometryDescription& d, const contact::Elastic& e)
   return k;
 }
 
+std::string fingerprint(const GeometryDescription& d, const contact::Elastic& e) {
+  return fmt::format("elastic {:a} {:a} {:a}\n", e.G, e.nu, e.E_star) + geometry_key(d);
+}
+
 // The geometries built in this process, by fingerprint: the points of a sweep that vary no [geometry] key build
 // the placed profiles and the contact table once. A geometry is immutable once built; the
 // first thread to ask builds it, the others wait for it. The last 16 are kept.
@@ -262,8 +269,25 @@ struct BuiltGeometry {
 BuiltGeometry built_geometry(const GeometryDescription& d, const contact::Elastic& elastic) {
   auto build = [&] {
     BuiltGeometry b;
-    b.profiles = place_profiles(d);
-    b.geometry = build_geometry(d, b.profiles.get(), elastic);
+    if (!d.table.empty()) {  // a table file: nothing to place or cache
+      b.geometry = build_geometry(d, nullptr, elastic);
+      return b;
+    }
+    // The spacing solved for the flange clearance and the table built on it, from the disk cache when it has them.
+    static const TableCache cache = TableCache::from_environment();
+    const std::string key = geometry_key(d);
+    geometry::SetupInput setup = d.setup;
+    std::shared_ptr<const geometry::ContactTable> table;
+    if (std::optional<CachedGeometry> hit = cache.load(key)) {
+      setup.flange_back_spacing = hit->flange_back_spacing;
+      b.profiles = std::make_shared<const geometry::WheelsetTrack>(std::move(setup));
+      table = std::make_shared<const geometry::ContactTable>(std::move(hit->table));
+    } else {
+      b.profiles = place_profiles(d);
+      table = std::make_shared<const geometry::ContactTable>(geometry::build_contact_table(*b.profiles, d.search));
+      cache.store(key, {b.profiles->input().flange_back_spacing, *table});
+    }
+    b.geometry = std::make_shared<dynamics::TableGeometry>(table, elastic);
     return b;
   };
   const std::string key = fingerprint(d, elastic);

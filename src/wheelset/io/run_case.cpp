@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "wheelset/geometry/contact_search.hpp"
+#include "wheelset/io/csv_number.hpp"
 #include "wheelset/io/run_output.hpp"
 
 namespace wheelset::io {
@@ -163,14 +164,14 @@ std::string criteria_csv(const analysis::ForceSeries& f, const std::vector<analy
   for (const analysis::Criterion& c : criteria)
     if (!c.signal.empty()) csv += fmt::format(",{0},{0}_limit", c.name);
   csv += '\n';
-  auto out = std::back_inserter(csv);
   for (std::size_t i = 0; i < f.t.size(); ++i) {
-    fmt::format_to(out, "{:.9g},{:.9g}", f.t[i], f.speed * f.t[i]);
+    append_g(csv, f.t[i], 9);
+    append_fields(csv, 9, f.speed * f.t[i]);
     for (const analysis::Criterion& c : criteria) {
       if (c.signal.empty()) continue;
       for (double v : {c.signal[i], c.limit_signal[i]}) {
         if (std::isfinite(v))
-          fmt::format_to(out, ",{:.6g}", v);
+          append_fields(csv, 6, v);
         else
           csv += ',';
       }

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "wheelset/io/csv_number.hpp"
+
 namespace wheelset::io {
 
 using dynamics::Evaluation;
@@ -30,18 +32,28 @@ double flanging_nadal_limit(const WheelsetModel& model, const Evaluation& e) {
 
 void append_timeseries_row(std::string& csv, const WheelsetModel& model, const solve::Sample& s) {
   const Evaluation& e = s.e;
-  fmt::format_to(std::back_inserter(csv), "{:.9g}", s.t);
-  for (double v : s.x) fmt::format_to(std::back_inserter(csv), ",{:.10g}", v);
-  fmt::format_to(std::back_inserter(csv), ",{:.10g},{:.10g},{:.10g}", e.g.z, e.g.phi, e.spin_rate);
+  append_g(csv, s.t, 9);
+  for (double v : s.x) append_fields(csv, 10, v);
+  append_fields(csv, 10, e.g.z, e.g.phi, e.spin_rate);
   for (int i = 0; i < 2; ++i) {
     const dynamics::ContactState& c = e.contact[i];
-    fmt::format_to(std::back_inserter(csv), ",{:.9g},{:.6g},{:.6g},{:.6g},{:.9g},{:.9g},{:.6g},{:.9g},{:.6g},{},{:.6g},{:.9g},{:.9g},{:.6g}",
-                   c.N, c.xi, c.eta, c.spin, c.Fx, c.Fy, c.Mz, c.geometry.r, c.geometry.delta,
-                   c.geometry.flange ? 1 : 0, c.lead, e.L[i], e.V[i], e.LV[i]);
+    append_fields(csv, 9, c.N);
+    append_fields(csv, 6, c.xi, c.eta, c.spin);
+    append_fields(csv, 9, c.Fx, c.Fy);
+    append_fields(csv, 6, c.Mz);
+    append_fields(csv, 9, c.geometry.r);
+    append_fields(csv, 6, c.geometry.delta);
+    csv += c.geometry.flange ? ",1" : ",0";
+    append_fields(csv, 6, c.lead);
+    append_fields(csv, 9, e.L[i], e.V[i]);
+    append_fields(csv, 6, e.LV[i]);
   }
-  fmt::format_to(std::back_inserter(csv), ",{},{:.9g},{:.6g},{:.6g},{:.6g}\n", static_cast<int>(e.mode),
-                 e.contacts > 2 ? e.contact[2].N : 0.0, flanging_nadal_limit(model, e),
-                 model.normalized_lateral_force(e), model.normalized_yaw_moment(e));
+  csv += ',';
+  csv += std::to_string(static_cast<int>(e.mode));
+  append_fields(csv, 9, e.contacts > 2 ? e.contact[2].N : 0.0);
+  append_fields(csv, 6, flanging_nadal_limit(model, e), model.normalized_lateral_force(e),
+                model.normalized_yaw_moment(e));
+  csv += '\n';
 }
 
 nlohmann::json finite_or_null(double v) {
@@ -104,10 +116,9 @@ std::string elastic_timeseries_header(const dynamics::ElasticModel& model) {
 
 void append_elastic_timeseries_row(std::string& csv, const solve::ElasticSample& s) {
   const dynamics::ElasticEvaluation& e = s.e;
-  auto out = std::back_inserter(csv);
-  fmt::format_to(out, "{:.9g}", s.t);
-  for (double v : s.x) fmt::format_to(out, ",{:.10g}", v);
-  fmt::format_to(out, ",{:.10g}", e.spin_rate);
+  append_g(csv, s.t, 9);
+  for (double v : s.x) append_fields(csv, 10, v);
+  append_fields(csv, 10, e.spin_rate);
   for (int i = 0; i < 2; ++i) {
     // The wheel's patches, the one nearest the field side (largest t) first.
     const dynamics::Patch* slot[2] = {nullptr, nullptr};
@@ -123,13 +134,19 @@ void append_elastic_timeseries_row(std::string& csv, const solve::ElasticSample&
         slot[1] = &p;
       }
     }
-    fmt::format_to(out, ",{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{}", e.height[i], e.N[i], e.L[i], e.V[i], e.LV[i],
-                   e.tip_height[i], count);
+    append_fields(csv, 9, e.height[i], e.N[i], e.L[i], e.V[i]);
+    append_fields(csv, 6, e.LV[i]);
+    append_fields(csv, 9, e.tip_height[i]);
+    csv += ',';
+    csv += std::to_string(count);
     for (const dynamics::Patch* p : slot) {
-      if (p)
-        fmt::format_to(out, ",{:.9g},{:.9g},{:.6g},{:.9g}", p->penetration, p->N, p->angle, p->wheel_t);
-      else
+      if (p) {
+        append_fields(csv, 9, p->penetration, p->N);
+        append_fields(csv, 6, p->angle);
+        append_fields(csv, 9, p->wheel_t);
+      } else {
         csv += ",,,,";
+      }
     }
   }
   csv += '\n';

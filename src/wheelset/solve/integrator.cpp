@@ -18,6 +18,11 @@ namespace wheelset::solve {
 namespace {
 // Restarts, each with a tenth of the step, after a failed stage evaluation of an explicit method (advance()).
 constexpr int kStageRestarts = 8;
+// The dense output (output samples and the events' root search): cubic Hermite on the states and derivatives at the
+// step's ends, which needs no evaluation of the right-hand side. ARKODE's default for these methods, degree 4,
+// evaluates it once more per step with output and, on the paper's 30 m/s run, put samples of long steps off by
+// 15 um in y and 881 N in N (docs/model.md §5.7, "Dense output": against a tight reference; 0.66 um with degree 3).
+constexpr int kInterpolantDegree = 3;
 }  // namespace
 
 Method method_from_name(std::string_view name) {
@@ -64,13 +69,6 @@ struct Integrator::Impl {
   // estimate after a restart is often a small fraction of the steps before (at the wheelset's contact switches
   // 1e-6 s against 1e-4 s), costs evaluations itself, and the steps then take several more steps to grow back.
   double restart_step = 0;
-  // The last right-hand side evaluated (valid after a successful evaluation, cleared by reset()): ARKODE's dense
-  // output of degree 4 evaluates f at the same point of the last step (tau = -1/3) at every output time and at every
-  // iteration of the root search, and the events between those calls evict the model's own one-point cache.
-  bool f_valid = false;
-  double f_t = 0;
-  std::vector<double> f_x, f_dx;
-
   bool dense_output(double t, std::vector<double>& x) {
     const int flag = implicit ? ARKStepGetDky(mem, t, 0, out) : ERKStepGetDky(mem, t, 0, out);
     if (flag != ARK_SUCCESS) return false;
@@ -95,18 +93,9 @@ struct Integrator::Impl {
     auto* self = static_cast<Impl*>(user);
     const double* x = N_VGetArrayPointer(yv);
     double* dx = N_VGetArrayPointer(ydot);
-    if (self->f_valid && t == self->f_t && std::equal(x, x + self->n, self->f_x.begin())) {
-      std::copy(self->f_dx.begin(), self->f_dx.end(), dx);
-      return 0;
-    }
     for (int i = 0; i < self->n; ++i)
       if (!std::isfinite(x[i])) return 1;  // recoverable: a smaller step (ERKStep: advance() restarts)
-    self->f_valid = self->sys.rhs(t, x, dx);
-    if (!self->f_valid) return 1;
-    self->f_t = t;
-    self->f_x.assign(x, x + self->n);
-    self->f_dx.assign(dx, dx + self->n);
-    return 0;
+    return self->sys.rhs(t, x, dx) ? 0 : 1;
   }
   static int g(realtype t, N_Vector yv, realtype* gout, void* user) {
     auto* self = static_cast<Impl*>(user);
@@ -153,6 +142,7 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
     ARKStepSetErrHandlerFn(m.mem, &Impl::silent, nullptr);
     if (options.initial_step > 0) ARKStepSetInitStep(m.mem, options.initial_step);
     if (options.max_step > 0) ARKStepSetMaxStep(m.mem, options.max_step);
+    ARKStepSetInterpolantDegree(m.mem, kInterpolantDegree);
     if (system.num_events() > 0) {
       ARKStepRootInit(m.mem, system.num_events(), &Impl::g);
       ARKStepSetNoInactiveRootWarn(m.mem);
@@ -170,6 +160,7 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
     ERKStepSetErrHandlerFn(m.mem, &Impl::silent, nullptr);
     if (options.initial_step > 0) ERKStepSetInitStep(m.mem, options.initial_step);
     if (options.max_step > 0) ERKStepSetMaxStep(m.mem, options.max_step);
+    ERKStepSetInterpolantDegree(m.mem, kInterpolantDegree);
     if (system.num_events() > 0) {
       ERKStepRootInit(m.mem, system.num_events(), &Impl::g);
       ERKStepSetNoInactiveRootWarn(m.mem);
@@ -297,7 +288,6 @@ void Integrator::reset(double t, const std::vector<double>& x) {
   std::copy(x.begin(), x.end(), N_VGetArrayPointer(m.y));
   N_VScale(1.0, m.y, m.last);
   m.t_internal = t;
-  m.f_valid = false;  // the system may have changed (a contact switch)
   if (m.implicit) {
     ARKStepReset(m.mem, t, m.y);
     if (m.restart_step > 0) ARKStepSetInitStep(m.mem, m.restart_step);
