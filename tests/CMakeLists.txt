@@ -22,14 +22,17 @@ add_subdirectory(io)
 add_subdirectory(dynamics)
 add_subdirectory(analysis)
 
+# The tests' contact-table cache (io/table_cache.hpp) lives in the build tree, not in the user's home.
+set(test_env "WHEELSET_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
+
 # Tiers by suite name: "cli" runs the wheelset executable (suites Cli*), "slow" takes over ~2 s (suites *Slow),
 # "unit" is the rest. ctest -L unit is the quick loop; the sanitizer preset runs all three.
 gtest_discover_tests(wheelset_unit_tests TEST_FILTER "Cli*:*/Cli*" TEST_LIST cli_tests
-  PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+  PROPERTIES LABELS cli ENVIRONMENT "${test_env}" DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(wheelset_unit_tests TEST_FILTER "*Slow.*" TEST_LIST slow_tests
-  PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
+  PROPERTIES LABELS slow ENVIRONMENT "${test_env}" DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(wheelset_unit_tests TEST_FILTER "-Cli*:*/Cli*:*Slow.*" TEST_LIST unit_tests
-  PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  PROPERTIES LABELS unit ENVIRONMENT "${test_env}" DISCOVERY_TIMEOUT 60)
 
 # Validation against published results (label "validation"); sources from tests/validation.
 add_executable(wheelset_validation_tests)
@@ -39,18 +42,18 @@ target_compile_definitions(wheelset_validation_tests PRIVATE WHEELSET_DATA_DIR="
 
 add_subdirectory(validation)
 
-gtest_discover_tests(wheelset_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(wheelset_validation_tests PROPERTIES LABELS validation ENVIRONMENT "${test_env}" DISCOVERY_TIMEOUT 60)
 
 # The main job at reduced length: every artefact exists and the report's numbers equal the JSON outputs (issue 6).
 add_test(NAME study_quick_artefacts
   COMMAND env "WHEELSET_EXE=$<TARGET_FILE:wheelset_cli>" "PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts" /usr/bin/python3 -m pytest -q -p no:cacheprovider "${PROJECT_SOURCE_DIR}/scripts/wheelset_py")
-set_tests_properties(study_quick_artefacts PROPERTIES LABELS study TIMEOUT 300)
+set_tests_properties(study_quick_artefacts PROPERTIES LABELS study TIMEOUT 300 ENVIRONMENT "${test_env}")
 
 # The regression tier (label "regression"): the paper's cases and the examples against blessed outputs
 # (tests/regression/blessed, re-blessed with scripts/regression.py bless; tolerances in that script).
 add_test(NAME regression_blessed_outputs
   COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/scripts/regression.py" check --exe "$<TARGET_FILE:wheelset_cli>")
-set_tests_properties(regression_blessed_outputs PROPERTIES LABELS regression TIMEOUT 300)
+set_tests_properties(regression_blessed_outputs PROPERTIES LABELS regression TIMEOUT 300 ENVIRONMENT "${test_env}")
 
 # The layering check: a lower layer never includes a higher one (scripts/check_layers.py says the order).
 add_test(NAME layering_check COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/scripts/check_layers.py" "${PROJECT_SOURCE_DIR}")

@@ -9,6 +9,7 @@ add_executable(wheelset_cli
   cmd_limit_cycle.cpp
   cmd_bifurcation.cpp
   cmd_sweep.cpp
+  cmd_cache.cpp
   ranges.cpp
   plot.cpp
 )

@@ -30,6 +30,7 @@ void register_steady(CLI::App& app);
 void register_limit_cycle(CLI::App& app);
 void register_bifurcation(CLI::App& app);
 void register_sweep(CLI::App& app);
+void register_cache(CLI::App& app);
 
 /// The case's simulation options at a speed; `distance` > 0 [m] sets the end time to distance / speed.
 solve::SimulationOptions simulation_at(const io::Case& c, double speed, double distance);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   register_limit_cycle(app);
   register_bifurcation(app);
   register_sweep(app);
+  register_cache(app);
 
   try {
     if (argc > 1 && argv[1][0] != '-') {

@@ -220,12 +220,9 @@ CaseDescription read_case_description(const std::filesystem::path& file, const s
   return c;
 }
 
-namespace {
-
 // Everything a geometry is built from, as text (numbers in hexadecimal floating point: exact): the table file, or
-// the profiles' curves, the set-up, the clearance to solve for and the search options, and the elastic constants.
-// Every field of GeometryDescription must be in it.
-// The part that defines the placed profiles and the contact table (the disk cache's key, io/table_cache.hpp).
+// the profiles' curves, the set-up, the clearance to solve for and the search options. Every field of
+// GeometryDescription must be in it.
 std::string geometry_key(const GeometryDescription& d) {
   std::string k = fmt::format("table {}\n", d.table.string());
   auto out = std::back_inserter(k);
@@ -254,6 +251,9 @@ std::string geometry_key(const GeometryDescription& d) {
   return k;
 }
 
+namespace {
+
+// The key of the geometries built in this process: with the elastic constants, which the dynamics' geometry takes.
 std::string fingerprint(const GeometryDescription& d, const contact::Elastic& e) {
   return fmt::format("elastic {:a} {:a} {:a}\n", e.G, e.nu, e.E_star) + geometry_key(d);
 }

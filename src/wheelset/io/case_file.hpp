@@ -54,6 +54,10 @@ Case build_case(CaseDescription d);
 /// read_case_description, then build_case.
 Case read_case(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
+/// Everything the placed profiles and the contact table of a [geometry] description are built from, as exact text:
+/// the key of the contact-table cache on disk (io/table_cache.hpp).
+std::string geometry_key(const GeometryDescription& d);
+
 /// The profiles of a [geometry] description placed on the track (the flange-back spacing solved for a given
 /// flange clearance first); null when it names a contact-table file.
 std::shared_ptr<const geometry::WheelsetTrack> place_profiles(GeometryDescription d);

@@ -4,12 +4,15 @@
 #include <fmt/format.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <cstdio>
 #include <system_error>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "wheelset/core/atomic_file.hpp"
 #include "wheelset/core/error.hpp"
@@ -25,6 +28,7 @@ static_assert(std::is_trivially_copyable_v<TablePoint>, "the cache stores table 
 constexpr char kMagic[8] = {'W', 'S', 'T', 'A', 'B', 'L', 'E', '1'};
 constexpr int kFormat = 1;  // bump when the file layout changes
 constexpr const char* kSuffix = ".wstable";
+constexpr std::size_t kMaxEntries = 32;  // about 25 MB of the paper's tables
 
 // A 64-bit hash of bytes, eight at a time (a checksum against truncation and corruption, and the file name; not
 // cryptographic: the header's full key decides a hit).
@@ -231,7 +235,16 @@ void TableCache::store(const std::string& key, const CachedGeometry& entry) cons
     core::write_file_atomic(path_of(key), w.str());
   } catch (const IoError& e) {
     core::warn(fmt::format("the contact table is not cached: {} (WHEELSET_CACHE=off disables the cache)", e.what()));
+    return;
   }
+  // Bounded: every rebuilt binary writes new entries; the oldest beyond kMaxEntries go.
+  std::vector<std::pair<fs::file_time_type, fs::path>> entries;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir_, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == kSuffix) entries.emplace_back(it->last_write_time(ec), it->path());
+  if (entries.size() <= kMaxEntries) return;
+  std::sort(entries.begin(), entries.end());
+  for (std::size_t i = 0; i + kMaxEntries < entries.size(); ++i) fs::remove(entries[i].second, ec);
 }
 
 std::size_t TableCache::clear() const {

@@ -7,7 +7,8 @@
 // One file per entry, `<hash>.wstable`, written atomically: a header with the full key and code version (a hash
 // collision or another build is a miss, never a wrong table), the data, and a checksum. A file that is truncated or
 // corrupt is reported by a warning, removed, and the table rebuilt. The data are the table's points as this build
-// lays them out in memory: a file is only ever read by the build that wrote it.
+// lays them out in memory: a file is only ever read by the build that wrote it. The directory keeps the 32 newest
+// entries (each rebuilt binary writes new ones).
 
 #include <cstddef>
 #include <filesystem>
