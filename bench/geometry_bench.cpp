@@ -83,4 +83,18 @@ void BM_TableQuery(benchmark::State& st) {
 }
 BENCHMARK(BM_TableQuery);
 
+// The flange-back spacing that gives the paper's 8 mm flange clearance (what a case with `flange_clearance` solves
+// before its table; the table cache keeps its result).
+void BM_SpacingForClearance_AAR_136RE(benchmark::State& st) {
+  const geometry::SetupInput in = aar_136re();
+  int evaluations = 0;
+  for (auto _ : st) {
+    const geometry::ClearanceResult r = geometry::spacing_for_clearance(in, 0.008);
+    evaluations = r.evaluations;
+    benchmark::DoNotOptimize(r);
+  }
+  st.counters["onset_searches"] = evaluations;
+}
+BENCHMARK(BM_SpacingForClearance_AAR_136RE)->Unit(benchmark::kMillisecond);
+
 }  // namespace

@@ -16,11 +16,11 @@ struct RootResult {
   bool bracketed = false;  ///< f(a), f(b) had opposite signs (otherwise nothing was done)
 };
 
-/// Root of f on [a, b] where f(a) and f(b) have opposite signs (or one is zero). tol: absolute tolerance on x.
+/// Root of f on [a, b] where fa = f(a) and fb = f(b) have opposite signs (or one is zero), known already (they
+/// count as evaluations). tol: absolute tolerance on x.
 template <class F>
-RootResult brent(F&& f, double a, double b, double tol, int max_evaluations = 100) {
+RootResult brent(F&& f, double a, double b, double fa, double fb, double tol, int max_evaluations = 100) {
   RootResult res;
-  double fa = f(a), fb = f(b);
   res.evaluations = 2;
   if (fa == 0) return {a, fa, res.evaluations, true, true};
   if (fb == 0) return {b, fb, res.evaluations, true, true};
@@ -82,6 +82,13 @@ RootResult brent(F&& f, double a, double b, double tol, int max_evaluations = 10
   res.x = b;
   res.fx = fb;
   return res;
+}
+
+/// Root of f on [a, b] where f(a) and f(b) have opposite signs (or one is zero). tol: absolute tolerance on x.
+template <class F>
+RootResult brent(F&& f, double a, double b, double tol, int max_evaluations = 100) {
+  const double fa = f(a), fb = f(b);
+  return brent(f, a, b, fa, fb, tol, max_evaluations);
 }
 
 /// Root of a piecewise-smooth scalar function by Newton's method made safe with bisection (the idea of

@@ -1184,25 +1184,37 @@ ClearanceResult spacing_for_clearance(const SetupInput& input, double clearance,
     const double l = std::isnan(on[0]) ? y_limit : on[0], r = std::isnan(on[1]) ? y_limit : -on[1];
     return 0.5 * (l + r) - clearance;
   };
+  // Each wheel moves by half a change of the spacing, so g falls with a slope near -1/2 (the roll that comes with
+  // the displacement changes it a little: -0.48 for a cone on knife edges). From the starting spacing a step of
+  // 2.5 g (the secant of slope -1/2, a quarter beyond) brackets the root at once unless the slope is far from -1/2;
+  // otherwise the step doubles. Then Brent's method, whose interpolation on a near-linear g needs few more
+  // evaluations (measured: 6 in all on the paper's set-up, against 9 from a fixed bracket of +-10 mm before).
   std::array<double, 2> on{};
-  double a = input.flange_back_spacing - 0.01, b = input.flange_back_spacing + 0.01;
-  double fa = onset_error(a, on), fb = onset_error(b, on);
-  for (int k = 0; k < 6 && fa < 0; ++k) {
-    b = a;
-    fb = fa;
-    a -= 0.02 * (1 << k);
-    fa = onset_error(a, on);
+  double a = input.flange_back_spacing, fa = onset_error(a, on);
+  if (fa == 0) {
+    res.flange_back_spacing = a;
+    res.clearance_left = on[0];
+    res.clearance_right = -on[1];
+    return res;
   }
-  for (int k = 0; k < 6 && fb > 0; ++k) {
+  double step = std::clamp(2.5 * fa, -0.02, 0.02);
+  if (std::abs(step) < 1e-6) step = fa > 0 ? 1e-6 : -1e-6;
+  double b = a + step, fb = onset_error(b, on);
+  for (int k = 0; k < 8 && (fa > 0) == (fb > 0); ++k) {
     a = b;
     fa = fb;
-    b += 0.02 * (1 << k);
+    step *= 2;
+    b = a + step;
     fb = onset_error(b, on);
+  }
+  if (a > b) {
+    std::swap(a, b);
+    std::swap(fa, fb);
   }
   if ((fa > 0) == (fb > 0))
     throw InputError(fmt::format("no flange-back spacing within {} .. {} mm gives a flange clearance of {} mm",
                                  format_value(a * 1e3), format_value(b * 1e3), format_value(clearance * 1e3)));
-  const auto r = core::brent([&](double sp) { return onset_error(sp, on); }, a, b, 1e-9, 60);
+  const auto r = core::brent([&](double sp) { return onset_error(sp, on); }, a, b, fa, fb, 1e-9, 60);
   if (!r.converged)
     throw InputError(fmt::format("the search for the flange-back spacing giving {} mm of flange clearance did not "
                                  "converge",

@@ -1,7 +1,7 @@
 #pragma once
 // Numbers in the CSV outputs: `digits` significant digits, exactly as printf's %.<digits>g (and fmt's {:.<digits>g})
-// writes them, by std::to_chars, which formats a double several times faster than fmt's precision path (the time
-// series of a run is ~200,000 numbers; bench/ measures both).
+// writes them, by std::to_chars: 103 against 170 ns per number with fmt (bench/io_bench.cpp; a 10 s run's time
+// series and criteria hold ~250,000 numbers).
 
 #include <charconv>
 #include <string>

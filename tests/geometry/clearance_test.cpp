@@ -1,0 +1,34 @@
+// The flange-back spacing solved for a flange clearance (geometry::spacing_for_clearance): the spacing found gives
+// the clearance, in a few contact-onset searches (each ~80 global contact solves): from the starting spacing, a
+// secant of slope -1/2 (each wheel moves by half the change of spacing) and Brent's method. Measured: 6 searches in
+// each case below, against 8-9 from the fixed bracket before.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "geometry_fixtures.hpp"
+#include "wheelset/io/case_file.hpp"
+
+namespace wheelset::geometry {
+namespace {
+
+void expect_clearance(const SetupInput& in, double clearance, int max_evaluations) {
+  const ClearanceResult r = spacing_for_clearance(in, clearance);
+  EXPECT_NEAR(0.5 * (r.clearance_left + r.clearance_right), clearance, 1e-8) << clearance;
+  SetupInput solved = in;
+  solved.flange_back_spacing = r.flange_back_spacing;
+  const auto on = flange_onset(WheelsetTrack(solved), {}, 0.03);
+  EXPECT_NEAR(0.5 * (on[0] - on[1]), clearance, 1e-8) << clearance;
+  EXPECT_LE(r.evaluations, max_evaluations) << clearance;
+}
+
+// The paper's AAR 1:20 wheel on AREMA 136 RE rail: 8 mm (the paper's), and 4 and 12 mm.
+TEST(FlangeClearance, ThePaperSetUpGetsItsClearanceInAFewSearches) {
+  const io::CaseDescription d = io::read_case_description(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml");
+  for (double c : {0.008, 0.004, 0.012}) expect_clearance(d.geometry.setup, c, 6);
+}
+
+TEST(FlangeClearance, S1002OnUic60GetsItsClearance) { expect_clearance(test::s1002_on_uic60(), 0.007, 6); }
+
+}  // namespace
+}  // namespace wheelset::geometry
