@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -15,6 +16,13 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Room for the time series from the start (rows of about `row_bytes`; at most 64 MB ahead): a string that grows by
+// doubling into megabytes spends more on fresh pages and copies than on formatting its numbers.
+void reserve_rows(std::string& csv, const solve::SimulationOptions& o, std::size_t row_bytes) {
+  const double rows = o.end_time / o.output_interval + 16;
+  csv.reserve(csv.size() + static_cast<std::size_t>(std::min(rows * static_cast<double>(row_bytes), 64e6)));
 }
 
 
@@ -57,7 +65,10 @@ void assess(RunRecord& rec, const ForceRecorder& forces, bool series) {
 RunRecord run_elastic(const Case& c, bool series) {
   const dynamics::ElasticModel model(c.model, c.profiles, c.track);
   RunRecord rec;
-  if (series) rec.timeseries = elastic_timeseries_header(model);
+  if (series) {
+    rec.timeseries = elastic_timeseries_header(model);
+    reserve_rows(rec.timeseries, c.simulation, 320);
+  }
   ForceRecorder forces(model.axle_load(), model.inputs().speed, c.model.contact.mu_flange, c.simulation.output_interval);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<double> x0 = solve::elastic_initial_vector(model, c.initial);
@@ -83,7 +94,10 @@ RunRecord run_case(const Case& c, bool series) {
   if (c.model.contact.normal == "elastic") return run_elastic(c, series);
   const dynamics::WheelsetModel model(c.model, c.geometry, c.track);
   RunRecord rec;
-  if (series) rec.timeseries = timeseries_header(model);
+  if (series) {
+    rec.timeseries = timeseries_header(model);
+    reserve_rows(rec.timeseries, c.simulation, 400);
+  }
   ForceRecorder forces(model.axle_load(), model.inputs().speed, c.model.contact.mu_flange, c.simulation.output_interval);
   const auto t0 = std::chrono::steady_clock::now();
   const solve::SimulationResult r = solve::simulate(model, c.initial, c.simulation, [&](const solve::Sample& s) {
@@ -164,6 +178,7 @@ std::string criteria_csv(const analysis::ForceSeries& f, const std::vector<analy
   for (const analysis::Criterion& c : criteria)
     if (!c.signal.empty()) csv += fmt::format(",{0},{0}_limit", c.name);
   csv += '\n';
+  csv.reserve(csv.size() + 12 * static_cast<std::size_t>(std::count(csv.begin(), csv.end(), ',') + 1) * f.t.size());
   for (std::size_t i = 0; i < f.t.size(); ++i) {
     append_g(csv, f.t[i], 9);
     append_fields(csv, 9, f.speed * f.t[i]);
