@@ -12,13 +12,7 @@ namespace wheelset::contact {
 
 namespace {
 constexpr int max_cells = 10000;
-
-// Bound shape at normalised position (x/a, y/b): parabolic or elliptic, 0 outside the ellipse.
-inline double bound_shape(FastsimBound bound, double r2) {
-  const double q = 1.0 - r2;
-  if (!(q > 0.0)) return 0.0;
-  return bound == FastsimBound::parabolic ? q : std::sqrt(q);
-}
+constexpr int kLanes = 4;  // strips marched together (march())
 }  // namespace
 
 void validate(const FastsimOptions& o) {
@@ -41,6 +35,11 @@ Fastsim::Fastsim(const FastsimOptions& options) : options_(options) {
   const int ny = options_.strips, nx = options_.elements;
   strip_y_.resize(static_cast<std::size_t>(ny));
   strip_half_.resize(static_cast<std::size_t>(ny));
+  // The grid of march(), block by block: element k of strip j at [((j / kLanes) nx + k) kLanes + j % kLanes]; lanes
+  // past the last strip keep zero length and zero bound. The bound's integral over the unit disc on that grid.
+  const int blocks = (ny + kLanes - 1) / kLanes;
+  grid_x_.assign(static_cast<std::size_t>(blocks * nx * kLanes), 0.0);
+  grid_bound_.assign(grid_x_.size(), 0.0);
   const double dyh = 2.0 / ny;
   double integral = 0.0;
   for (int j = 0; j < ny; ++j) {
@@ -48,13 +47,16 @@ Fastsim::Fastsim(const FastsimOptions& options) : options_(options) {
     const double sh = std::sqrt(1.0 - yh * yh);
     strip_y_[static_cast<std::size_t>(j)] = yh;
     strip_half_[static_cast<std::size_t>(j)] = sh;
-    const double dxh = 2.0 * sh / nx;
     double strip = 0.0;
-    for (int k = 1; k <= nx; ++k) {  // element centres, exactly as in march()
-      const double xh = sh * (1.0 - (2.0 * k - 1.0) / nx);
-      strip += bound_shape(options_.bound, xh * xh + yh * yh);
+    for (int k = 0; k < nx; ++k) {
+      const double xh = sh * (1.0 - (2.0 * k + 1.0) / nx);  // element centre: x = a(y) t
+      const double q = std::max(0.0, 1.0 - xh * xh - yh * yh);
+      const auto i = static_cast<std::size_t>(((j / kLanes) * nx + k) * kLanes + j % kLanes);
+      grid_x_[i] = xh;
+      grid_bound_[i] = options_.bound == FastsimBound::parabolic ? q : std::sqrt(q);
+      strip += grid_bound_[i];
     }
-    integral += strip * dxh * dyh;
+    integral += strip * (2.0 * sh / nx) * dyh;
   }
   bound_integral_ = integral;
 }
@@ -86,41 +88,34 @@ CreepForce Fastsim::evaluate(const Creepage& s, const ContactInput& c) const {
 
 namespace {
 
-// Strips are marched in blocks of kBlock independent lanes so that the loop-carried chains of different strips
-// overlap in the pipeline (about 15 % faster than one strip at a time); lanes past the last strip have zero
-// length and zero bound, and contribute nothing.
-constexpr int kBlock = 4;
-
-template <FastsimBound Bound>
-CreepForce march(const std::vector<double>& strip_y, const std::vector<double>& strip_half, int nx, double a,
-                 double b, double gmax, double ux, double uy, double uphi) {
+// Strips are marched in blocks of kLanes independent lanes, element by element, on the precomputed grid, so that
+// the loop-carried chains of different strips overlap in the pipeline. Lanes past the last strip have zero length
+// and zero bound, and contribute nothing.
+CreepForce march(const std::vector<double>& strip_y, const std::vector<double>& strip_half, const double* grid_x,
+                 const double* grid_bound, int nx, double a, double b, double gmax, double ux, double uy, double uphi) {
   const int ny = static_cast<int>(strip_y.size());
   double Fx = 0.0, Fy = 0.0, Mz = 0.0;
-  for (int j0 = 0; j0 < ny; j0 += kBlock) {
-    double y[kBlock], yh2[kBlock], sh[kBlock], dx[kBlock], rate_x[kBlock];
-    double px[kBlock], py[kBlock], sx[kBlock], sy[kBlock], sm[kBlock];
-    for (int l = 0; l < kBlock; ++l) {
+  for (int j0 = 0; j0 < ny; j0 += kLanes) {
+    double y[kLanes], dx[kLanes], rate_x[kLanes];
+    double px[kLanes], py[kLanes], sx[kLanes], sy[kLanes], sm[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
       const int j = j0 + l;
       const bool live = j < ny;
-      const double yh = live ? strip_y[static_cast<std::size_t>(j)] : 0.0;
-      sh[l] = live ? strip_half[static_cast<std::size_t>(j)] : 0.0;
-      y[l] = b * yh;
-      yh2[l] = live ? yh * yh : 2.0;  // outside the ellipse: zero bound
-      dx[l] = 2.0 * a * sh[l] / nx;
+      y[l] = b * (live ? strip_y[static_cast<std::size_t>(j)] : 0.0);
+      dx[l] = 2.0 * a * (live ? strip_half[static_cast<std::size_t>(j)] : 0.0) / nx;
       rate_x[l] = ux - uphi * y[l];  // d p_x / d(-x), constant along the strip
       px[l] = py[l] = sx[l] = sy[l] = sm[l] = 0.0;
     }
-    for (int k = 1; k <= nx; ++k) {
-      const double t = 1.0 - (2.0 * k - 1.0) / nx;  // element centre: x = a(y) t
-      const double step = k == 1 ? 0.5 : 1.0;       // from the leading edge: half an element
-      for (int l = 0; l < kBlock; ++l) {
-        const double xh = sh[l] * t;
-        const double x = a * xh;
+    const double* gx = grid_x + static_cast<std::size_t>(j0) * static_cast<std::size_t>(nx);
+    const double* gb = grid_bound + static_cast<std::size_t>(j0) * static_cast<std::size_t>(nx);
+    for (int k = 0; k < nx; ++k, gx += kLanes, gb += kLanes) {
+      const double step = k == 0 ? 0.5 : 1.0;  // from the leading edge: half an element
+      for (int l = 0; l < kLanes; ++l) {
+        const double x = a * gx[l];
         const double h = step * dx[l];
         px[l] -= h * rate_x[l];
         py[l] -= h * (uy + uphi * (x + 0.5 * h));
-        const double q = std::max(0.0, 1.0 - xh * xh - yh2[l]);
-        const double g = gmax * (Bound == FastsimBound::parabolic ? q : std::sqrt(q));
+        const double g = gmax * gb[l];
         const double m2 = px[l] * px[l] + py[l] * py[l];
         const double f = m2 > g * g ? g / std::sqrt(m2) : 1.0;  // slip: scale back onto the bound
         px[l] *= f;
@@ -130,7 +125,7 @@ CreepForce march(const std::vector<double>& strip_y, const std::vector<double>& 
         sm[l] += x * py[l] - y[l] * px[l];
       }
     }
-    for (int l = 0; l < kBlock; ++l) {
+    for (int l = 0; l < kLanes; ++l) {
       Fx += sx[l] * dx[l];
       Fy += sy[l] * dx[l];
       Mz += sm[l] * dx[l];
@@ -150,9 +145,8 @@ CreepForce Fastsim::evaluate_with_flexibilities(const Creepage& s, const Contact
                                  L.L3));
   const double gmax = c.mu * c.N / (c.a * c.b * bound_integral_);  // mu p0
   const double ux = s.xi / L.L1, uy = s.eta / L.L2, uphi = s.phi / L.L3;
-  return options_.bound == FastsimBound::parabolic
-             ? march<FastsimBound::parabolic>(strip_y_, strip_half_, options_.elements, c.a, c.b, gmax, ux, uy, uphi)
-             : march<FastsimBound::elliptic>(strip_y_, strip_half_, options_.elements, c.a, c.b, gmax, ux, uy, uphi);
+  return march(strip_y_, strip_half_, grid_x_.data(), grid_bound_.data(), options_.elements, c.a, c.b, gmax, ux, uy,
+               uphi);
 }
 
 }  // namespace wheelset::contact

@@ -54,7 +54,7 @@ enum class FastsimBound {
 };
 
 /// Options of FASTSIM. The default grid (20 x 20) keeps the discretisation error of the forces at or below about
-/// 1.5 % (elliptic bound; 0.4 % parabolic) for translational creepage and 1 % with large spin, at about 2
+/// 1.5 % (elliptic bound; 0.4 % parabolic) for translational creepage and 1 % with large spin, at about 1.5
 /// microseconds per evaluation (convergence table in docs/creep_laws.md). The default bound is the elliptic one:
 /// against the exact theory (CONTACT) it is nearer on both published series (docs/creep_laws.md).
 struct FastsimOptions {
@@ -105,6 +105,9 @@ class Fastsim final : public CreepLaw {
   std::vector<double> strip_y_;     // strip centres y_j / b
   std::vector<double> strip_half_;  // strip half-lengths a(y_j) / a
   double bound_integral_ = 0;       // discrete integral of the bound shape over the unit disc
+  // The grid, which depends on the options only, in blocks of strips element by element (march()): the element
+  // centres x / a and the bound's shape there (0 in lanes past the last strip).
+  std::vector<double> grid_x_, grid_bound_;
 };
 
 }  // namespace wheelset::contact
