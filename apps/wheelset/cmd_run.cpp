@@ -20,16 +20,18 @@ struct RunOptions {
   std::vector<std::string> set;
   bool json = false;
   bool plot = false;
+  bool npy = false;
 };
 
 int run(const RunOptions& o) {
   const io::Case c = io::read_case(o.case_file, o.set);
-  io::RunRecord rec = io::run_case(c, true);
+  io::RunRecord rec = io::run_case(c, true, o.npy);
   rec.summary["case"] = o.case_file;
   rec.summary["title"] = c.title;
   rec.summary["overrides"] = o.set;
   const std::filesystem::path dir(o.out);
   core::write_file_atomic(dir / "timeseries.csv", rec.timeseries);
+  if (o.npy) core::write_file_atomic(dir / "timeseries.npy", rec.timeseries_npy);
   core::write_file_atomic(dir / "criteria.csv", rec.criteria_series);
   core::write_file_atomic(dir / "summary.json", rec.summary.dump(2) + "\n");
   if (o.plot) run_script("plot_run", dir);
@@ -37,7 +39,8 @@ int run(const RunOptions& o) {
     fmt::print("{}\n", rec.summary.dump());
   } else {
     fmt::print("{}\n", rec.line);
-    fmt::print("wrote {0}/timeseries.csv, {0}/criteria.csv and {0}/summary.json\n", o.out);
+    fmt::print("wrote {0}/timeseries.csv{1}, {0}/criteria.csv and {0}/summary.json\n", o.out,
+               o.npy ? fmt::format(", {}/timeseries.npy", o.out) : "");
   }
   const bool failed = rec.termination == solve::Termination::integrator_failure ||
                       rec.termination == solve::Termination::model_failure;
@@ -54,6 +57,7 @@ void register_run(CLI::App& app, int& exit_code) {
   c->add_option("--set", o->set, "override a case-file key: --set simulation.speed=35 (repeatable)");
   c->add_flag("--json", o->json, "print the summary as one JSON object");
   c->add_flag("--plot", o->plot, "also draw the figures (PNG) with the Python module wheelset_py.plot_run");
+  c->add_flag("--npy", o->npy, "also write the time series as timeseries.npy (NumPy, one float64 field per column)");
   c->callback([o, &exit_code] { exit_code = run(*o); });
 }
 

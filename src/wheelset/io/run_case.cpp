@@ -18,14 +18,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Room for the time series from the start (rows of about `row_bytes`; at most 64 MB ahead): a string that grows by
-// doubling into megabytes spends more on fresh pages and copies than on formatting its numbers.
-void reserve_rows(std::string& csv, const solve::SimulationOptions& o, std::size_t row_bytes) {
-  const double rows = o.end_time / o.output_interval + 16;
-  csv.reserve(csv.size() + static_cast<std::size_t>(std::min(rows * static_cast<double>(row_bytes), 64e6)));
-}
-
-
 // The first output sample with a wheel on its flange (contact angle at or above the flange threshold), and the
 // distances from there to the climb (flange_climb) and to the derailment (derailed; the rigid model's wheel_climb).
 void flange_contact(nlohmann::json& summary, const analysis::ForceSeries& f) {
@@ -62,18 +54,19 @@ void assess(RunRecord& rec, const ForceRecorder& forces, bool series) {
   if (series) rec.criteria_series = criteria_csv(f, cs);
 }
 
-RunRecord run_elastic(const Case& c, bool series) {
+RunRecord run_elastic(const Case& c, bool series, bool npy) {
   const dynamics::ElasticModel model(c.model, c.profiles, c.track);
   RunRecord rec;
+  SeriesSink out(npy);
   if (series) {
-    rec.timeseries = elastic_timeseries_header(model);
-    reserve_rows(rec.timeseries, c.simulation, 320);
+    out.header(elastic_timeseries_header(model));
+    out.reserve(c.simulation.end_time / c.simulation.output_interval + 16, 320);
   }
   ForceRecorder forces(model.axle_load(), model.inputs().speed, c.model.contact.mu_flange, c.simulation.output_interval);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<double> x0 = solve::elastic_initial_vector(model, c.initial);
   const solve::ElasticResult r = solve::simulate_elastic(model, x0, c.simulation, [&](const solve::ElasticSample& s) {
-    if (series) append_elastic_timeseries_row(rec.timeseries, s);
+    if (series) append_elastic_timeseries_row(out, s);
     forces.add(s.t, s.e);
   });
   const double wall = seconds_since(t0);
@@ -85,23 +78,26 @@ RunRecord run_elastic(const Case& c, bool series) {
       c.file.string(), solve::termination_name(r.termination), r.t_end, r.message, r.max_abs_y, r.max_LV[0],
       r.max_LV[1], r.max_penetration * 1e3, r.max_height[0] * 1e3, r.max_height[1] * 1e3, r.counts.steps, wall);
   assess(rec, forces, series);
+  rec.timeseries_npy = out.npy();
+  rec.timeseries = out.take_csv();
   return rec;
 }
 
 }  // namespace
 
-RunRecord run_case(const Case& c, bool series) {
-  if (c.model.contact.normal == "elastic") return run_elastic(c, series);
+RunRecord run_case(const Case& c, bool series, bool npy) {
+  if (c.model.contact.normal == "elastic") return run_elastic(c, series, npy);
   const dynamics::WheelsetModel model(c.model, c.geometry, c.track);
   RunRecord rec;
+  SeriesSink out(npy);
   if (series) {
-    rec.timeseries = timeseries_header(model);
-    reserve_rows(rec.timeseries, c.simulation, 400);
+    out.header(timeseries_header(model));
+    out.reserve(c.simulation.end_time / c.simulation.output_interval + 16, 400);
   }
   ForceRecorder forces(model.axle_load(), model.inputs().speed, c.model.contact.mu_flange, c.simulation.output_interval);
   const auto t0 = std::chrono::steady_clock::now();
   const solve::SimulationResult r = solve::simulate(model, c.initial, c.simulation, [&](const solve::Sample& s) {
-    if (series) append_timeseries_row(rec.timeseries, model, s);
+    if (series) append_timeseries_row(out, model, s);
     forces.add(s.t, s.e);
   });
   const double wall = seconds_since(t0);
@@ -112,6 +108,8 @@ RunRecord run_case(const Case& c, bool series) {
                          c.file.string(), solve::termination_name(r.termination), r.t_end, r.message, r.max_abs_y,
                          r.max_LV[0], r.max_LV[1], r.counts.steps, wall);
   assess(rec, forces, series);
+  rec.timeseries_npy = out.npy();
+  rec.timeseries = out.take_csv();
   return rec;
 }
 

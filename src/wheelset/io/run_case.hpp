@@ -15,14 +15,16 @@ namespace wheelset::io {
 struct RunRecord {
   nlohmann::json summary;          ///< summary.json: termination, events, maxima, counts and "criteria"
   std::string timeseries;          ///< timeseries.csv (empty unless asked for)
+  std::string timeseries_npy;      ///< timeseries.npy, the same rows as doubles (empty unless asked for)
   std::string criteria_series;     ///< criteria.csv: each criterion's processed signal and limit (if asked for)
   solve::Termination termination = solve::Termination::end_time;
   std::string line;                ///< the run in one line
 };
 
 /// Runs the case. `series`: also build the time series and the criteria's signals (a sweep keeps only the
-/// summary). Throws InputError for a case that cannot run (an initial state off the table, ...).
-RunRecord run_case(const Case& c, bool series);
+/// summary); `npy`: the time series as a .npy file as well. Throws InputError for a case that cannot run (an
+/// initial state off the table, ...).
+RunRecord run_case(const Case& c, bool series, bool npy = false);
 
 /// The wheel forces of output samples at the case's output interval (samples off that grid, such as the last one
 /// at the termination time, are skipped), for the criteria.

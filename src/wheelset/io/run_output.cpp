@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include "wheelset/io/csv_number.hpp"
 
 namespace wheelset::io {
 
@@ -30,30 +29,31 @@ double flanging_nadal_limit(const WheelsetModel& model, const Evaluation& e) {
   return dynamics::nadal_limit(angle, model.config().contact.mu_flange);
 }
 
-void append_timeseries_row(std::string& csv, const WheelsetModel& model, const solve::Sample& s) {
+void append_timeseries_row(SeriesSink& out, const WheelsetModel& model, const solve::Sample& s) {
   const Evaluation& e = s.e;
-  append_g(csv, s.t, 9);
-  for (double v : s.x) append_fields(csv, 10, v);
-  append_fields(csv, 10, e.g.z, e.g.phi, e.spin_rate);
+  out.number(s.t, 9);
+  for (double v : s.x) out.number(v, 10);
+  for (double v : {e.g.z, e.g.phi, e.spin_rate}) out.number(v, 10);
   for (int i = 0; i < 2; ++i) {
     const dynamics::ContactState& c = e.contact[i];
-    append_fields(csv, 9, c.N);
-    append_fields(csv, 6, c.xi, c.eta, c.spin);
-    append_fields(csv, 9, c.Fx, c.Fy);
-    append_fields(csv, 6, c.Mz);
-    append_fields(csv, 9, c.geometry.r);
-    append_fields(csv, 6, c.geometry.delta);
-    csv += c.geometry.flange ? ",1" : ",0";
-    append_fields(csv, 6, c.lead);
-    append_fields(csv, 9, e.L[i], e.V[i]);
-    append_fields(csv, 6, e.LV[i]);
+    out.number(c.N, 9);
+    for (double v : {c.xi, c.eta, c.spin}) out.number(v, 6);
+    out.number(c.Fx, 9);
+    out.number(c.Fy, 9);
+    out.number(c.Mz, 6);
+    out.number(c.geometry.r, 9);
+    out.number(c.geometry.delta, 6);
+    out.integer(c.geometry.flange ? 1 : 0);
+    out.number(c.lead, 6);
+    out.number(e.L[i], 9);
+    out.number(e.V[i], 9);
+    out.number(e.LV[i], 6);
   }
-  csv += ',';
-  csv += std::to_string(static_cast<int>(e.mode));
-  append_fields(csv, 9, e.contacts > 2 ? e.contact[2].N : 0.0);
-  append_fields(csv, 6, flanging_nadal_limit(model, e), model.normalized_lateral_force(e),
-                model.normalized_yaw_moment(e));
-  csv += '\n';
+  out.integer(static_cast<int>(e.mode));
+  out.number(e.contacts > 2 ? e.contact[2].N : 0.0, 9);
+  for (double v : {flanging_nadal_limit(model, e), model.normalized_lateral_force(e), model.normalized_yaw_moment(e)})
+    out.number(v, 6);
+  out.end_row();
 }
 
 nlohmann::json finite_or_null(double v) {
@@ -114,11 +114,11 @@ std::string elastic_timeseries_header(const dynamics::ElasticModel& model) {
   return h + "\n";
 }
 
-void append_elastic_timeseries_row(std::string& csv, const solve::ElasticSample& s) {
+void append_elastic_timeseries_row(SeriesSink& out, const solve::ElasticSample& s) {
   const dynamics::ElasticEvaluation& e = s.e;
-  append_g(csv, s.t, 9);
-  for (double v : s.x) append_fields(csv, 10, v);
-  append_fields(csv, 10, e.spin_rate);
+  out.number(s.t, 9);
+  for (double v : s.x) out.number(v, 10);
+  out.number(e.spin_rate, 10);
   for (int i = 0; i < 2; ++i) {
     // The wheel's patches, the one nearest the field side (largest t) first.
     const dynamics::Patch* slot[2] = {nullptr, nullptr};
@@ -134,22 +134,22 @@ void append_elastic_timeseries_row(std::string& csv, const solve::ElasticSample&
         slot[1] = &p;
       }
     }
-    append_fields(csv, 9, e.height[i], e.N[i], e.L[i], e.V[i]);
-    append_fields(csv, 6, e.LV[i]);
-    append_fields(csv, 9, e.tip_height[i]);
-    csv += ',';
-    csv += std::to_string(count);
+    for (double v : {e.height[i], e.N[i], e.L[i], e.V[i]}) out.number(v, 9);
+    out.number(e.LV[i], 6);
+    out.number(e.tip_height[i], 9);
+    out.integer(count);
     for (const dynamics::Patch* p : slot) {
       if (p) {
-        append_fields(csv, 9, p->penetration, p->N);
-        append_fields(csv, 6, p->angle);
-        append_fields(csv, 9, p->wheel_t);
+        out.number(p->penetration, 9);
+        out.number(p->N, 9);
+        out.number(p->angle, 6);
+        out.number(p->wheel_t, 9);
       } else {
-        csv += ",,,,";
+        for (int k = 0; k < 4; ++k) out.empty();
       }
     }
   }
-  csv += '\n';
+  out.end_row();
 }
 
 nlohmann::json elastic_summary_json(const dynamics::ElasticModel& model, const solve::ElasticResult& r,

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "wheelset/analysis/limit_cycle.hpp"
+#include "wheelset/io/series_sink.hpp"
 #include "wheelset/solve/simulate.hpp"
 #include "wheelset/solve/simulate_elastic.hpp"
 
@@ -16,8 +17,8 @@ nlohmann::json finite_or_null(double v);
 
 /// The CSV header line (with newline) for a model.
 std::string timeseries_header(const dynamics::WheelsetModel& model);
-/// Appends one CSV row (with newline) for a sample.
-void append_timeseries_row(std::string& csv, const dynamics::WheelsetModel& model, const solve::Sample& s);
+/// Appends one row for a sample.
+void append_timeseries_row(SeriesSink& out, const dynamics::WheelsetModel& model, const solve::Sample& s);
 /// Nadal limit of the flanging wheel at this sample: the wheel on its flange (or with the larger L/V), with its
 /// maximum flange angle and the flange friction.
 double flanging_nadal_limit(const dynamics::WheelsetModel& model, const dynamics::Evaluation& e);
@@ -27,7 +28,7 @@ nlohmann::json summary_json(const dynamics::WheelsetModel& model, const solve::S
 /// when flying), normal force, L, V, L/V and flange-crown height, and two patch slots (the patch nearest the
 /// field side first: tread, then flange) with penetration, normal force, contact angle and wheel profile t.
 std::string elastic_timeseries_header(const dynamics::ElasticModel& model);
-void append_elastic_timeseries_row(std::string& csv, const solve::ElasticSample& s);
+void append_elastic_timeseries_row(SeriesSink& out, const solve::ElasticSample& s);
 nlohmann::json elastic_summary_json(const dynamics::ElasticModel& model, const solve::ElasticResult& r,
                                     double wall_seconds);
 /// The events of a run: time, distance travelled, kind, wheel (and a landing's flight height and duration).

@@ -1,0 +1,95 @@
+#include "wheelset/io/series_sink.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "wheelset/core/error.hpp"
+#include "wheelset/io/csv_number.hpp"
+
+namespace wheelset::io {
+
+static_assert(std::endian::native == std::endian::little, "the .npy data are written as '<f8'");
+
+void SeriesSink::header(const std::string& line) {
+  csv_ += line;
+  columns_.clear();
+  std::string name;
+  for (char c : line) {
+    if (c == ',' || c == '\n') {
+      columns_.push_back(name);
+      name.clear();
+    } else {
+      name += c;
+    }
+  }
+}
+
+void SeriesSink::reserve(double rows, std::size_t row_bytes) {
+  csv_.reserve(csv_.size() + static_cast<std::size_t>(std::min(rows * static_cast<double>(row_bytes), 64e6)));
+  if (binary_)
+    values_.reserve(static_cast<std::size_t>(std::min(rows * static_cast<double>(columns_.size()), 8e6)));
+}
+
+void SeriesSink::separate() {
+  if (row_started_) csv_ += ',';
+  row_started_ = true;
+}
+
+void SeriesSink::number(double v, int digits) {
+  separate();
+  append_g(csv_, v, digits);
+  if (binary_) values_.push_back(v);
+}
+
+void SeriesSink::integer(int v) {
+  separate();
+  char buf[16];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  csv_.append(buf, r.ptr);
+  if (binary_) values_.push_back(v);
+}
+
+void SeriesSink::empty() {
+  separate();
+  if (binary_) values_.push_back(std::numeric_limits<double>::quiet_NaN());
+}
+
+void SeriesSink::end_row() {
+  csv_ += '\n';
+  row_started_ = false;
+  ++rows_;
+  WHEELSET_ASSERT(!binary_ || values_.size() == rows_ * columns_.size());
+}
+
+std::string SeriesSink::npy() const {
+  if (!binary_) return {};
+  // NPY format 1.0 (2.0 past a 64 KiB header): magic, version, header length, a Python dict literal padded with
+  // spaces to a multiple of 64 bytes with its newline, then the rows.
+  std::string dict = "{'descr': [";
+  for (const std::string& c : columns_) {
+    std::string quoted;
+    for (char ch : c) quoted += ch == '\'' || ch == '\\' ? std::string("\\") + ch : std::string(1, ch);
+    dict += fmt::format("('{}', '<f8'), ", quoted);
+  }
+  dict += fmt::format("], 'fortran_order': False, 'shape': ({},), }}", rows_);
+  const bool v2 = dict.size() + 12 > 65535;
+  const std::size_t prefix = v2 ? 12 : 10;
+  dict.append(63 - (prefix + dict.size()) % 64, ' ');
+  dict += '\n';
+  std::string out = "\x93NUMPY";
+  out += v2 ? '\x02' : '\x01';
+  out += '\0';
+  const auto len = static_cast<std::uint32_t>(dict.size());
+  out.append(reinterpret_cast<const char*>(&len), v2 ? 4 : 2);
+  out += dict;
+  out.append(reinterpret_cast<const char*>(values_.data()), values_.size() * sizeof(double));
+  return out;
+}
+
+}  // namespace wheelset::io

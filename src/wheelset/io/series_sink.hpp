@@ -1,0 +1,45 @@
+#pragma once
+// The time series as a run writes it: CSV text (each number with its own significant digits, io/csv_number.hpp)
+// and, when asked for, the same rows as raw doubles for a NumPy .npy file (docs/outputs.md): a one-dimensional
+// structured array with one float64 field per CSV column, named as the column's header (np.load(...)["y [m]"]),
+// each number exact (the CSV rounds to 6-10 digits), about three quarters of the CSV's size and read without
+// parsing. An empty CSV field is NaN there.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace wheelset::io {
+
+class SeriesSink {
+ public:
+  /// `binary`: keep the rows as doubles as well (for npy()).
+  explicit SeriesSink(bool binary = false) : binary_(binary) {}
+
+  /// The CSV header line, comma-separated, with its newline: the columns.
+  void header(const std::string& line);
+  /// Room for about `rows` rows of `row_bytes` CSV characters (at most 64 MB ahead).
+  void reserve(double rows, std::size_t row_bytes);
+  /// The next field of the current row: a number with `digits` significant digits, an integer, or an empty field.
+  void number(double v, int digits);
+  void integer(int v);
+  void empty();
+  /// Ends the row.
+  void end_row();
+
+  const std::string& csv() const { return csv_; }
+  std::string take_csv() { return std::move(csv_); }
+  /// The .npy file of the rows so far (empty unless binary).
+  std::string npy() const;
+
+ private:
+  void separate();
+  bool binary_;
+  bool row_started_ = false;
+  std::string csv_;
+  std::vector<std::string> columns_;
+  std::vector<double> values_;
+  std::size_t rows_ = 0;
+};
+
+}  // namespace wheelset::io
