@@ -153,7 +153,9 @@ solve::SolverSummary newton(Problem& p, Eigen::VectorXd& u) {
   const solve::Residual F = [&p](const Eigen::VectorXd& v, Eigen::VectorXd& r) { return p.residual(v, r); };
   solve::NewtonOptions options;
   options.step = p.step;
-  options.tolerance = 1e-10;
+  // The residuals are accelerations [m/s^2, rad/s^2]; the normal forces inside them are solved to 1e-12 W, which
+  // leaves a floor of about 1e-12 W / m = 5e-11 m/s^2 on the paper's wheelset: 1e-10 stalled there now and then.
+  options.tolerance = 1e-9;
   options.max_iterations = 60;
   solve::SolverSummary total;
   for (int restart = 0;; ++restart) {
