@@ -42,7 +42,8 @@ target_compile_definitions(wheelset_validation_tests PRIVATE WHEELSET_DATA_DIR="
 
 add_subdirectory(validation)
 
-gtest_discover_tests(wheelset_validation_tests PROPERTIES LABELS validation ENVIRONMENT "${test_env}" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(wheelset_validation_tests
+  PROPERTIES LABELS validation ENVIRONMENT "${test_env}" DISCOVERY_TIMEOUT 60)
 
 # The main job at reduced length: every artefact exists and the report's numbers equal the JSON outputs (issue 6).
 add_test(NAME study_quick_artefacts

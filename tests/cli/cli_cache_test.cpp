@@ -46,7 +46,8 @@ struct Env {
 TEST(CliCache, TheSecondRunLoadsTheTableAndWritesTheSameBytes) {
   const fs::path dir = temp_dir("cli_cache"), cache = dir / "cache";
   const Env e("WHEELSET_CACHE_DIR", cache.string());
-  const std::string run = "run '" WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml' --set simulation.end_time=1 --out ";
+  const std::string run =
+      "run '" WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml' --set simulation.end_time=1 --out ";
   const CliResult cold = run_cli(run + "'" + (dir / "cold").string() + "'");
   ASSERT_EQ(cold.code, 0) << cold.err;
   EXPECT_EQ(entries(cache), 1u);

@@ -508,55 +508,65 @@ TEST(Irregularity, InFlightUnderARollingTrackTheWheelsetFallsFreely) {
   EXPECT_GT(excursion, 1e-3);  // the frame's roll moved the wheelset in its coordinates
 }
 
+// One run of a case on the rigid or the elastic contact: per sample t, y, psi, phi (relative to the rails) and the
+// left wheel's normal force.
+struct RunRow {
+  double t, y, psi, phi, N_left;
+};
+std::vector<RunRow> run_rows(const io::Case& c) {
+  std::vector<RunRow> out;
+  if (c.model.contact.normal == "rigid") {
+    const dynamics::WheelsetModel m(c.model, c.geometry, c.track);
+    solve::simulate(m, c.initial, c.simulation, [&](const solve::Sample& p) {
+      out.push_back({p.t, p.x[dynamics::kY], p.x[dynamics::kPsi], p.e.g.phi, p.e.contact[0].N});
+    });
+  } else {
+    const ElasticModel m(c.model, c.profiles, c.track);
+    const auto record = [&](const solve::ElasticSample& p) {
+      out.push_back({p.t, p.x[dynamics::eY], p.x[dynamics::ePsi], p.x[dynamics::ePhi], p.e.N[0]});
+    };
+    solve::simulate_elastic(m, solve::elastic_initial_vector(m, c.initial), c.simulation, record);
+  }
+  return out;
+}
+
 // A constant cross level c tilts the rails by theta = c / b_c: the weight and the (vertical) cg load then push the
 // wheelset across the rail plane with (P + m g) sin(theta), as a lateral load of that size on level rails does.
 // Rigid and elastic contact, c = 6 mm (theta = 4 mrad, 390 N), the paper's run from y = 6 mm for 0.5 s; what
-// remains is the cos(theta) of the vertical loads (8e-6 of them).
+// remains is the cos(theta) of the vertical loads (8e-6 of them). Measured: 6.7e-9 m in y, 2.9e-9 rad in yaw,
+// 4.6e-10 rad in roll, 0.4 / 1.0 N in N (rigid / elastic), against the tilt's 75 um.
 TEST(Irregularity, AConstantCrossLevelIsALateralLoad) {
   const double c = 6e-3, T = 0.5;
   for (const char* normal : {"rigid", "elastic"}) {
     std::vector<std::string> set = {fmt::format("contact.normal=\"{}\"", normal), "simulation.speed=30",
                                     fmt::format("simulation.end_time={}", T), "simulation.output_interval=0.01"};
-    io::Case tilted = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml", set);
-    const double theta = c / tilted.track.rail_centre_spacing();
-    const double W = tilted.model.loads.cg_vertical + tilted.model.inertia.mass * dynamics::gravity;
     const io::Case plain = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml", set);
+    const double theta = c / plain.track.rail_centre_spacing();
+    const double W = plain.model.loads.cg_vertical + plain.model.inertia.mass * dynamics::gravity;
     set.push_back(fmt::format("loads.lateral_force={:.17g}", -W * std::sin(theta)));
     const io::Case level = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml", set);
+    io::Case tilted = plain;
     std::vector<double> s = {-1, 0, 100, 200};
     std::array<std::vector<double>, 2> lat, vert;
     for (auto& l : lat) l.assign(s.size(), 0.0);
     vert[0].assign(s.size(), 0.5 * c);
     vert[1].assign(s.size(), -0.5 * c);
     tilted.track.set_irregularity(track::Irregularity::from_samples(s, lat, vert, "test"));
-    auto series = [&](const io::Case& k) {
-      std::vector<std::array<double, 4>> out;  // y, psi, phi (relative to the rails), N_left
-      if (std::string(normal) == "rigid") {
-        const dynamics::WheelsetModel m(k.model, k.geometry, k.track);
-        solve::simulate(m, k.initial, k.simulation, [&](const solve::Sample& p) {
-          out.push_back({p.x[dynamics::kY], p.x[dynamics::kPsi], p.e.g.phi, p.e.contact[0].N});
-        });
-      } else {
-        const ElasticModel m(k.model, k.profiles, k.track);
-        solve::simulate_elastic(m, solve::elastic_initial_vector(m, k.initial), k.simulation,
-                                [&](const solve::ElasticSample& p) {
-                                  out.push_back({p.x[dynamics::eY], p.x[dynamics::ePsi], p.x[dynamics::ePhi], p.e.N[0]});
-                                });
-      }
-      return out;
-    };
-    const auto a = series(level), b = series(tilted), p = series(plain);
+    const auto a = run_rows(level), b = run_rows(tilted), p = run_rows(plain);
     ASSERT_EQ(a.size(), b.size()) << normal;
     ASSERT_EQ(p.size(), b.size()) << normal;
-    double d[4] = {0, 0, 0, 0}, effect = 0;
+    double dy = 0, dpsi = 0, dphi = 0, dN = 0, effect = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
-      for (int k = 0; k < 4; ++k) d[k] = std::max(d[k], std::abs(b[i][k] - a[i][k]));
-      effect = std::max(effect, std::abs(b[i][0] - p[i][0]));
+      dy = std::max(dy, std::abs(b[i].y - a[i].y));
+      dpsi = std::max(dpsi, std::abs(b[i].psi - a[i].psi));
+      dphi = std::max(dphi, std::abs(b[i].phi - a[i].phi));
+      dN = std::max(dN, std::abs(b[i].N_left - a[i].N_left));
+      effect = std::max(effect, std::abs(b[i].y - p[i].y));
     }
-    EXPECT_LT(d[0], 1e-8) << normal;
-    EXPECT_LT(d[1], 1e-8) << normal;
-    EXPECT_LT(d[2], 1e-8) << normal;
-    EXPECT_LT(d[3], 1.0) << normal;
+    EXPECT_LT(dy, 1e-8) << normal;
+    EXPECT_LT(dpsi, 1e-8) << normal;
+    EXPECT_LT(dphi, 1e-8) << normal;
+    EXPECT_LT(dN, 1.0) << normal;
     EXPECT_GT(effect, 1e-5) << normal;  // the tilt moves the wheelset
   }
 }
@@ -580,27 +590,12 @@ TEST(Irregularity, AStraightTrackAtAnAngleIsTheSmoothTrackTurned) {
     for (auto& l : lat) for (double si : s) l.push_back(theta * si);
     for (auto& v : vert) v.assign(s.size(), 0.0);
     turned.track.set_irregularity(track::Irregularity::from_samples(s, lat, vert, "test"));
-    auto series = [&](const io::Case& c) {
-      std::vector<std::array<double, 3>> out;  // t, y, psi
-      if (std::string(normal) == "rigid") {
-        const dynamics::WheelsetModel m(c.model, c.geometry, c.track);
-        solve::simulate(m, c.initial, c.simulation,
-                        [&](const solve::Sample& p) { out.push_back({p.t, p.x[dynamics::kY], p.x[dynamics::kPsi]}); });
-      } else {
-        const ElasticModel m(c.model, c.profiles, c.track);
-        solve::simulate_elastic(m, solve::elastic_initial_vector(m, c.initial), c.simulation,
-                                [&](const solve::ElasticSample& p) {
-                                  out.push_back({p.t, p.x[dynamics::eY], p.x[dynamics::ePsi]});
-                                });
-      }
-      return out;
-    };
-    const auto a = series(smooth), b = series(turned);
+    const auto a = run_rows(smooth), b = run_rows(turned);
     ASSERT_EQ(a.size(), b.size()) << normal;
     double dy = 0, dpsi = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
-      dy = std::max(dy, std::abs(b[i][1] - theta * 30 * b[i][0] - a[i][1]));
-      dpsi = std::max(dpsi, std::abs(b[i][2] - theta - a[i][2]));
+      dy = std::max(dy, std::abs(b[i].y - theta * 30 * b[i].t - a[i].y));
+      dpsi = std::max(dpsi, std::abs(b[i].psi - theta - a[i].psi));
     }
     EXPECT_LT(dy, 2e-5) << normal;
     EXPECT_LT(dpsi, 1e-5) << normal;

@@ -98,7 +98,7 @@ TEST(TableCache, AnotherProfileSetUpKeyOrCodeVersionMisses) {
   const Built b = build();
   cache.store(b.key, b.entry);
   for (const char* set : {"geometry.wheel=\"s1002\"", "geometry.rail=\"132re\"", "geometry.flange_clearance=0.007",
-                                 "geometry.gauge=1.436", "geometry.inclination=0.03"}) {
+                          "geometry.gauge=1.436", "geometry.inclination=0.03"}) {
     const std::string other = build_key_only(set);
     EXPECT_NE(other, b.key) << set;
     EXPECT_NE(cache.path_of(other), cache.path_of(b.key)) << set;

@@ -187,7 +187,8 @@ std::optional<CachedGeometry> TableCache::load(const std::string& key) const {
     const auto size = header.get<std::uint64_t>();
     const auto sum = header.get<std::uint64_t>();
     const std::string_view body = std::string_view(data).substr(sizeof kMagic + 16);
-    if (body.size() != size) throw std::runtime_error(fmt::format("has {} bytes of data, its header says {}", body.size(), size));
+    if (body.size() != size)
+      throw std::runtime_error(fmt::format("has {} bytes of data, its header says {}", body.size(), size));
     if (hash64(body) != sum) throw std::runtime_error("fails its checksum");
     Reader r(body);
     if (r.get_string() != code_version_ || r.get_string() != key) return std::nullopt;  // another entry's file
@@ -253,7 +254,8 @@ std::size_t TableCache::clear() const {
   std::error_code ec;
   for (fs::directory_iterator it(dir_, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (name.size() > 8 && (name.ends_with(kSuffix) || name.find(std::string(kSuffix) + ".tmp.") != std::string::npos)) {
+    // Entries, and temporaries of interrupted writes (write_file_atomic's "<name>.tmp.<pid>").
+    if (name.ends_with(kSuffix) || name.find(std::string(kSuffix) + ".tmp.") != std::string::npos) {
       std::error_code rm;
       if (fs::remove(it->path(), rm)) ++n;
     }

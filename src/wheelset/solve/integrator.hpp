@@ -77,8 +77,8 @@ class Integrator {
   /// Integrates towards tout; stops early at an event or failure. x receives the state at the time reached.
   AdvanceResult advance(double tout, std::vector<double>& x);
   /// Restarts from (t, x) (after an event that changed the model, e.g. a contact switch): forgets the step history
-  /// (ARKODE evaluates the right-hand side at (t, x) afresh); the first step tried is the last accepted one (ARKODE's error test takes it
-  /// or shrinks it).
+  /// (ARKODE evaluates the right-hand side at (t, x) afresh); the first step tried is the last accepted one
+  /// (ARKODE's error test takes it or shrinks it).
   void reset(double t, const std::vector<double>& x);
   IntegratorCounts counts() const;
 
