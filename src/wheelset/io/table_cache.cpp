@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <cstdio>
 #include <system_error>
 #include <type_traits>
@@ -169,24 +170,28 @@ fs::path TableCache::path_of(const std::string& key) const {
 std::optional<CachedGeometry> TableCache::load(const std::string& key) const {
   if (!enabled()) return std::nullopt;
   const fs::path path = path_of(key);
-  std::string data;
+  // Read into an uninitialised buffer (a string's resize would first clear the 0.7 MB).
+  std::unique_ptr<char[]> buffer;
+  std::size_t bytes = 0;
   {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) return std::nullopt;
     std::error_code ec;
     const auto size = fs::file_size(path, ec);
-    data.resize(ec ? 0 : size);
-    const bool read = !ec && std::fread(data.data(), 1, data.size(), f) == data.size();
+    if (!ec) {
+      buffer.reset(new char[size]);
+      bytes = std::fread(buffer.get(), 1, size, f) == size ? size : 0;  // (a short read: reported as ending early)
+    }
     std::fclose(f);
-    if (!read) data.clear();  // (reported below as a file that ends early)
   }
+  const std::string_view data(buffer.get(), bytes);
   try {
     Reader header(data);
     if (std::memcmp(header.take(sizeof kMagic), kMagic, sizeof kMagic) != 0)
       throw std::runtime_error("is not a wheelset table cache file");
     const auto size = header.get<std::uint64_t>();
     const auto sum = header.get<std::uint64_t>();
-    const std::string_view body = std::string_view(data).substr(sizeof kMagic + 16);
+    const std::string_view body = data.substr(sizeof kMagic + 16);
     if (body.size() != size)
       throw std::runtime_error(fmt::format("has {} bytes of data, its header says {}", body.size(), size));
     if (hash64(body) != sum) throw std::runtime_error("fails its checksum");
