@@ -1,7 +1,8 @@
 // The flange-back spacing solved for a flange clearance (geometry::spacing_for_clearance): the spacing found gives
 // the clearance, in a few contact-onset searches (each ~80 global contact solves): from the starting spacing, a
 // secant of slope -1/2 (each wheel moves by half the change of spacing) and Brent's method. Measured: 6 searches in
-// each case below, against 8-9 from the fixed bracket before.
+// each case below, against 8-9 from the fixed bracket before. Each search's contact solves continue from one another
+// (one verifying scan each instead of a scan at every roll iterate): the onsets agree with the contact table's.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,8 +18,17 @@ void expect_clearance(const SetupInput& in, double clearance, int max_evaluation
   EXPECT_NEAR(0.5 * (r.clearance_left + r.clearance_right), clearance, 1e-8) << clearance;
   SetupInput solved = in;
   solved.flange_back_spacing = r.flange_back_spacing;
-  const auto on = flange_onset(WheelsetTrack(solved), {}, 0.03);
+  const WheelsetTrack track(solved);
+  const auto on = flange_onset(track, {}, 0.03);
   EXPECT_NEAR(0.5 * (on[0] - on[1]), clearance, 1e-8) << clearance;
+  // The contact table finds the onsets by its own walk along y (and bisection at the jumps): the same places.
+  SearchOptions o;
+  o.y_min = -clearance - 0.002;
+  o.y_max = clearance + 0.002;
+  o.yaw_terms = false;
+  const ContactTable table = build_contact_table(track, o);
+  EXPECT_NEAR(table.events().side[0].flange_onset_y, on[0], 1e-8) << clearance;
+  EXPECT_NEAR(table.events().side[1].flange_onset_y, on[1], 1e-8) << clearance;
   EXPECT_LE(r.evaluations, max_evaluations) << clearance;
 }
 

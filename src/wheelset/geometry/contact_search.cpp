@@ -1138,8 +1138,12 @@ std::array<double, 2> flange_onset(const WheelsetTrack& track, const SearchOptio
   for (Side s : kSides) {
     const int i = index(s);
     const double dir = side_sign(s);
+    // Each solve continues from the previous one (its contacts seed the search, one scan verifies the minimum, a
+    // lower one found restarts it from scans): the march and the bisection move by at most 0.5 mm.
+    Solution last;
     auto delta_at = [&](double y) {
-      const Solution sol = S.solve_global(y, 0.0);
+      const Solution sol = S.solve_global(y, last.ok ? last.phi : 0.0, last.ok ? &last : nullptr);
+      if (sol.ok) last = sol;
       return sol.ok ? std::atan(-dir * sol.gap[i].w.d1) : kNaN;
     };
     // Coarse march then bisection.
