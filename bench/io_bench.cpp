@@ -34,7 +34,10 @@ void BM_CsvNumber_to_chars(benchmark::State& st) {
   std::string out;
   for (auto _ : st) {
     out.clear();
-    for (int i = 0; i < 1000; ++i) io::append_fields(out, 9, value(i));
+    for (int i = 0; i < 1000; ++i) {
+      out += ',';
+      io::append_g(out, value(i), 9);
+    }
     benchmark::DoNotOptimize(out);
   }
   st.SetItemsProcessed(1000 * st.iterations());

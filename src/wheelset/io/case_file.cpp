@@ -10,6 +10,7 @@
 #include "wheelset/core/error.hpp"
 #include "wheelset/dynamics/elastic_model.hpp"
 #include "wheelset/dynamics/table_geometry.hpp"
+#include "wheelset/io/contact_table_file.hpp"
 #include "wheelset/io/table_cache.hpp"
 #include "wheelset/io/toml_reader.hpp"
 
@@ -268,17 +269,17 @@ struct BuiltGeometry {
 
 BuiltGeometry built_geometry(const GeometryDescription& d, const contact::Elastic& elastic) {
   auto build = [&] {
-    BuiltGeometry b;
-    if (!d.table.empty()) {  // a table file: nothing to place or cache
-      b.geometry = build_geometry(d, nullptr, elastic);
-      return b;
-    }
-    // The spacing solved for the flange clearance and the table built on it, from the disk cache when it has them.
+    // A table file is read; otherwise the spacing solved for the flange clearance and the table built on it come
+    // from the disk cache when it has them.
     static const TableCache cache = TableCache::from_environment();
-    const std::string key = geometry_key(d);
-    geometry::SetupInput setup = d.setup;
+    BuiltGeometry b;
     std::shared_ptr<const geometry::ContactTable> table;
-    if (std::optional<CachedGeometry> hit = cache.load(key)) {
+    const std::string key = d.table.empty() ? geometry_key(d) : std::string();
+    std::optional<CachedGeometry> hit = d.table.empty() ? cache.load(key) : std::nullopt;
+    if (!d.table.empty()) {
+      table = std::make_shared<const geometry::ContactTable>(read_contact_table(d.table));
+    } else if (hit) {
+      geometry::SetupInput setup = d.setup;
       setup.flange_back_spacing = hit->flange_back_spacing;
       b.profiles = std::make_shared<const geometry::WheelsetTrack>(std::move(setup));
       table = std::make_shared<const geometry::ContactTable>(std::move(hit->table));

@@ -61,10 +61,5 @@ std::string geometry_key(const GeometryDescription& d);
 /// The profiles of a [geometry] description placed on the track (the flange-back spacing solved for a given
 /// flange clearance first); null when it names a contact-table file.
 std::shared_ptr<const geometry::WheelsetTrack> place_profiles(GeometryDescription d);
-/// The contact geometry of a [geometry] description: the table file read, or the table computed from the placed
-/// profiles; `elastic` gives the Hertz contact modulus for the ellipses.
-std::shared_ptr<const dynamics::GeometrySource> build_geometry(const GeometryDescription& d,
-                                                               const geometry::WheelsetTrack* profiles,
-                                                               const contact::Elastic& elastic);
 
 }  // namespace wheelset::io

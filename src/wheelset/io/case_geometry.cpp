@@ -7,10 +7,8 @@
 #include <cmath>
 
 #include "wheelset/core/error.hpp"
-#include "wheelset/dynamics/table_geometry.hpp"
 #include "wheelset/geometry/contact_search.hpp"
 #include "wheelset/io/case_file.hpp"
-#include "wheelset/io/contact_table_file.hpp"
 #include "wheelset/io/toml_reader.hpp"
 #include "wheelset/profile/parametric.hpp"
 #include "wheelset/io/profile_file.hpp"
@@ -134,18 +132,6 @@ std::shared_ptr<const geometry::WheelsetTrack> place_profiles(GeometryDescriptio
     d.setup.flange_back_spacing =
         geometry::spacing_for_clearance(d.setup, *d.flange_clearance, d.search).flange_back_spacing;
   return std::make_shared<const geometry::WheelsetTrack>(std::move(d.setup));
-}
-
-std::shared_ptr<const dynamics::GeometrySource> build_geometry(const GeometryDescription& d,
-                                                               const geometry::WheelsetTrack* profiles,
-                                                               const contact::Elastic& elastic) {
-  if (!d.table.empty()) {
-    auto table = std::make_shared<const geometry::ContactTable>(read_contact_table(d.table));
-    return std::make_shared<dynamics::TableGeometry>(table, elastic);
-  }
-  WHEELSET_ASSERT(profiles != nullptr);
-  auto table = std::make_shared<const geometry::ContactTable>(geometry::build_contact_table(*profiles, d.search));
-  return std::make_shared<dynamics::TableGeometry>(table, elastic);
 }
 
 }  // namespace wheelset::io

@@ -14,10 +14,4 @@ inline void append_g(std::string& out, double v, int digits) {
   out.append(buf, r.ptr);
 }
 
-/// ",v" for each value.
-template <class... T>
-void append_fields(std::string& out, int digits, T... v) {
-  ((out += ',', append_g(out, static_cast<double>(v), digits)), ...);
-}
-
 }  // namespace wheelset::io

@@ -7,7 +7,6 @@
 #include <cmath>
 
 #include "wheelset/geometry/contact_search.hpp"
-#include "wheelset/io/csv_number.hpp"
 #include "wheelset/io/run_output.hpp"
 
 namespace wheelset::io {
@@ -172,26 +171,28 @@ nlohmann::json criteria_json(const std::vector<analysis::Criterion>& criteria) {
 }
 
 std::string criteria_csv(const analysis::ForceSeries& f, const std::vector<analysis::Criterion>& criteria) {
-  std::string csv = "t [s],s [m]";
+  std::string header = "t [s],s [m]";
   for (const analysis::Criterion& c : criteria)
-    if (!c.signal.empty()) csv += fmt::format(",{0},{0}_limit", c.name);
-  csv += '\n';
-  csv.reserve(csv.size() + 12 * static_cast<std::size_t>(std::count(csv.begin(), csv.end(), ',') + 1) * f.t.size());
+    if (!c.signal.empty()) header += fmt::format(",{0},{0}_limit", c.name);
+  SeriesSink out;
+  out.header(header + '\n');
+  const auto columns = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',') + 1);
+  out.reserve(static_cast<double>(f.t.size()), 12 * columns);
   for (std::size_t i = 0; i < f.t.size(); ++i) {
-    append_g(csv, f.t[i], 9);
-    append_fields(csv, 9, f.speed * f.t[i]);
+    out.number(f.t[i], 9);
+    out.number(f.speed * f.t[i], 9);
     for (const analysis::Criterion& c : criteria) {
       if (c.signal.empty()) continue;
       for (double v : {c.signal[i], c.limit_signal[i]}) {
         if (std::isfinite(v))
-          append_fields(csv, 6, v);
+          out.number(v, 6);
         else
-          csv += ',';
+          out.empty();
       }
     }
-    csv += '\n';
+    out.end_row();
   }
-  return csv;
+  return out.take_csv();
 }
 
 }  // namespace wheelset::io

@@ -122,8 +122,7 @@ geometry::TableEvents get_events(Reader& r) {
   return e;
 }
 
-std::string payload(const std::string& code_version, const std::string& key, const CachedGeometry& g) {
-  Writer w;
+void put_payload(Writer& w, const std::string& code_version, const std::string& key, const CachedGeometry& g) {
   w.put_string(code_version);
   w.put_string(key);
   w.put(g.flange_back_spacing);
@@ -141,7 +140,6 @@ std::string payload(const std::string& code_version, const std::string& key, con
     w.put<std::uint64_t>(b.size());
     w.put_bytes(b.data(), b.size() * sizeof(TablePoint));
   }
-  return std::move(w.str());
 }
 
 }  // namespace
@@ -231,12 +229,16 @@ std::optional<CachedGeometry> TableCache::load(const std::string& key) const {
 
 void TableCache::store(const std::string& key, const CachedGeometry& entry) const {
   if (!enabled()) return;
-  const std::string body = payload(code_version_, key, entry);
+  // Magic, the data's size and checksum (filled in once the data are written after them), the data.
   Writer w;
   w.put_bytes(kMagic, sizeof kMagic);
-  w.put<std::uint64_t>(body.size());
-  w.put<std::uint64_t>(hash64(body));
-  w.str() += body;
+  constexpr std::size_t head = sizeof kMagic + 16;
+  w.str().resize(head);
+  put_payload(w, code_version_, key, entry);
+  const std::string_view body = std::string_view(w.str()).substr(head);
+  const std::uint64_t size = body.size(), sum = hash64(body);
+  std::memcpy(w.str().data() + sizeof kMagic, &size, 8);
+  std::memcpy(w.str().data() + sizeof kMagic + 8, &sum, 8);
   try {
     core::write_file_atomic(path_of(key), w.str());
   } catch (const IoError& e) {
