@@ -9,6 +9,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(WHEELSET_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(WHEELSET_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(WHEELSET_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
+option(WHEELSET_BUILD_PYTHON "Build the Python module wheelset (pybind11)" ${PROJECT_IS_TOP_LEVEL})
+include(GNUInstallDirs)
 
 # All dependencies come from Debian packages (scripts/install-deps).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -24,11 +26,36 @@ add_library(wheelset_warnings INTERFACE)
 target_compile_options(wheelset_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
                        -Wno-restrict $<$<BOOL:${WHEELSET_WARNINGS_AS_ERRORS}>:-Werror>)
 
-# Where the shipped data (profiles, coefficient tables) lives, for the tests and the default search path.
+# Where the shipped data (profiles, coefficient tables) lives, for the tests and the default search path; and where
+# `cmake --install` puts it (share/wheelset/data).
 set(WHEELSET_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
+set(WHEELSET_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/wheelset/data")
+set(WHEELSET_INSTALL_FULL_DATADIR "${CMAKE_INSTALL_FULL_DATADIR}/wheelset/data")
+# The Python module is a shared object that links the library: its code must be position-independent. Functions
+# stay inlinable within their unit (-fno-semantic-interposition: nothing interposes a symbol of a static library).
+if(WHEELSET_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+endif()
 
 add_subdirectory(src/wheelset)
 add_subdirectory(apps/wheelset)
+if(WHEELSET_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# The installed package: library, headers, CLI, data, case files and a CMake config (docs/install.md):
+#   find_package(wheelset CONFIG REQUIRED)  +  target_link_libraries(app PRIVATE wheelset::wheelset)
+include(CMakePackageConfigHelpers)
+set(WHEELSET_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/wheelset")
+install(EXPORT wheelsetTargets NAMESPACE wheelset:: DESTINATION ${WHEELSET_CMAKE_DIR})
+configure_package_config_file(cmake/wheelsetConfig.cmake.in "${PROJECT_BINARY_DIR}/wheelsetConfig.cmake"
+  INSTALL_DESTINATION ${WHEELSET_CMAKE_DIR} PATH_VARS WHEELSET_INSTALL_DATADIR)
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/wheelsetConfigVersion.cmake" COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/wheelsetConfig.cmake" "${PROJECT_BINARY_DIR}/wheelsetConfigVersion.cmake"
+        DESTINATION ${WHEELSET_CMAKE_DIR})
+install(DIRECTORY data/ DESTINATION ${WHEELSET_INSTALL_DATADIR})
+install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wheelset/cases)
 
 if(WHEELSET_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -1,20 +1,22 @@
 #!/usr/bin/python3
 """The layering check (a test): a layer of src/wheelset/ may include its own headers and those of lower layers only.
-core < contact, profile, track < geometry < dynamics < solve < analysis < io < apps (the command-line tool);
+core < contact, profile, track < geometry < dynamics < solve < analysis < io < apps, python (the two front ends:
+the command-line tool and the Python module);
 layers of the same rank do not include each other. Usage: check_layers.py [ROOT]; exit 1 listing each violation."""
 import os
 import re
 import sys
 
 RANK = {"core": 0, "contact": 1, "profile": 1, "track": 1, "geometry": 2, "dynamics": 3, "solve": 4,
-        "analysis": 5, "io": 6, "apps": 7}
+        "analysis": 5, "io": 6, "apps": 7, "python": 7}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"wheelset/([a-z_]+)/')
 
 
 def violations(root):
     found = []
-    places = [(layer, os.path.join(root, "src", "wheelset", layer)) for layer in RANK if layer != "apps"]
-    places.append(("apps", os.path.join(root, "apps")))
+    front_ends = ("apps", "python")
+    places = [(layer, os.path.join(root, "src", "wheelset", layer)) for layer in RANK if layer not in front_ends]
+    places += [(layer, os.path.join(root, layer)) for layer in front_ends]
     for layer, folder in places:
         for dirpath, _, files in os.walk(folder):
             for f in sorted(files):

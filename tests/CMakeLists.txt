@@ -47,8 +47,21 @@ gtest_discover_tests(wheelset_validation_tests
 
 # The main job at reduced length: every artefact exists and the report's numbers equal the JSON outputs (issue 6).
 add_test(NAME study_quick_artefacts
-  COMMAND env "WHEELSET_EXE=$<TARGET_FILE:wheelset_cli>" "PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts" /usr/bin/python3 -m pytest -q -p no:cacheprovider "${PROJECT_SOURCE_DIR}/scripts/wheelset_py")
+  COMMAND env "WHEELSET_EXE=$<TARGET_FILE:wheelset_cli>" "PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts:${PROJECT_BINARY_DIR}/python" /usr/bin/python3 -m pytest -q -p no:cacheprovider "${PROJECT_SOURCE_DIR}/scripts/wheelset_py")
 set_tests_properties(study_quick_artefacts PROPERTIES LABELS study TIMEOUT 300 ENVIRONMENT "${test_env}")
+
+# The Python module (label "python"): against the tool on the same cases, its errors and threads, the examples.
+if(WHEELSET_BUILD_PYTHON)
+  add_test(NAME python_module
+    COMMAND env "WHEELSET_EXE=$<TARGET_FILE:wheelset_cli>" "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+            /usr/bin/python3 -m pytest -q -p no:cacheprovider "${PROJECT_SOURCE_DIR}/python/tests")
+  set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${test_env}")
+endif()
+
+# The installed package (label "package"): cmake --install into a fresh prefix, a downstream project built with
+# find_package(wheelset) runs a case, the installed CLI and Python package work (tests/package/check.sh).
+add_test(NAME package_downstream COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/package/check.sh" "${PROJECT_BINARY_DIR}")
+set_tests_properties(package_downstream PROPERTIES LABELS package TIMEOUT 600)
 
 # The regression tier (label "regression"): the paper's cases and the examples against blessed outputs
 # (tests/regression/blessed, re-blessed with scripts/regression.py bless; tolerances in that script).

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "wheelset/io/analyses.hpp"
 #include "ranges.hpp"
 #include "wheelset/analysis/limit_cycle.hpp"
 #include "wheelset/core/error.hpp"
@@ -45,7 +46,7 @@ void run(const BifurcationCliOptions& o) {
     return dynamics::ElasticModel(config_at(v), c.profiles, c.track);
   };
   const bool elastic = c.model.contact.normal == "elastic";
-  auto sim_at = [&](double v) { return simulation_at(c, v, o.distance); };
+  auto sim_at = [&](double v) { return io::simulation_at(c, v, o.distance); };
   // The two branches are independent: one thread each.
   std::vector<analysis::LimitCycleResult> branch_down, branch_up;
   std::exception_ptr error_down, error_up;

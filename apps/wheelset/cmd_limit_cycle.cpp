@@ -12,17 +12,11 @@
 #include "wheelset/analysis/limit_cycle.hpp"
 #include "wheelset/core/error.hpp"
 #include "wheelset/core/atomic_file.hpp"
+#include "wheelset/io/analyses.hpp"
 #include "wheelset/io/case_file.hpp"
 #include "wheelset/io/run_output.hpp"
 
 namespace wheelset::cli {
-
-solve::SimulationOptions simulation_at(const io::Case& c, double speed, double distance) {
-  solve::SimulationOptions s = c.simulation;
-  if (distance > 0) s.end_time = distance / speed;
-  return s;
-}
-
 namespace {
 
 struct LimitCycleCliOptions {
@@ -54,15 +48,7 @@ void run(const LimitCycleCliOptions& o) {
   auto worker = [&] {
     for (std::size_t i; (i = next++) < jobs.size();) {
       try {
-        dynamics::ModelConfig cfg = c.model;
-        cfg.speed = jobs[i].speed;
-        solve::InitialState s0 = c.initial;
-        s0.y = jobs[i].y0;
-        const solve::SimulationOptions sim = simulation_at(c, jobs[i].speed, o.distance);
-        if (cfg.contact.normal == "elastic")
-          jobs[i].result = analysis::limit_cycle(dynamics::ElasticModel(cfg, c.profiles, c.track), s0, sim);
-        else
-          jobs[i].result = analysis::limit_cycle(dynamics::WheelsetModel(cfg, c.geometry, c.track), s0, sim);
+        jobs[i].result = io::limit_cycle_run(c, jobs[i].speed, jobs[i].y0, o.distance);
       } catch (...) {
         std::lock_guard lock(io_mutex);
         if (!error) error = std::current_exception();

@@ -10,6 +10,7 @@
 #include "wheelset/analysis/steady_state.hpp"
 #include "wheelset/core/error.hpp"
 #include "wheelset/core/atomic_file.hpp"
+#include "wheelset/io/analyses.hpp"
 #include "wheelset/io/case_file.hpp"
 
 namespace wheelset::cli {
@@ -55,32 +56,6 @@ dynamics::ContactMode contact_mode(const SteadyOptions& o, bool flexible) {
   throw InputError(fmt::format("--two-point must be left or right, not '{}'", o.two_point));
 }
 
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json to_json(const analysis::SteadyState& s, bool flexible) {
-  nlohmann::json contacts = nlohmann::json::array();
-  for (int c = 0; c < s.e.contacts; ++c) {
-    const dynamics::ContactState& k = s.e.contact[c];
-    contacts.push_back({{"wheel", k.wheel == 0 ? "left" : "right"}, {"flange", k.geometry.flange}, {"N", k.N},
-                        {"xi", k.xi}, {"eta", k.eta}, {"spin", k.spin}, {"Fx", k.Fx}, {"Fy", k.Fy}, {"Mz", k.Mz}});
-  }
-  nlohmann::json j = {{"converged", s.converged}, {"message", s.message}, {"beta", s.beta}, {"beta_fraction", s.beta_fraction},
-          {"required_lateral_force", s.required_lateral_force}, {"required_yaw_moment", s.required_yaw_moment},
-          {"LV", {{"left", s.e.LV[0]}, {"right", s.e.LV[1]}}}, {"lateral_force_norm", s.lateral_force_norm},
-          {"yaw_moment_norm", s.yaw_moment_norm}, {"contacts", contacts}, {"y", s.y},
-          {"two_point", analysis::two_point_status_name(s.two_point)},
-          {"two_point_range", s.two_point == analysis::TwoPointStatus::none
-                                  ? nlohmann::json(nullptr)
-                                  : nlohmann::json{finite_or_null(s.two_point_range[0]),
-                                                   finite_or_null(s.two_point_range[1])}}};
-  if (flexible) {
-    j["rail_deflection"] = {{"left", s.rail_deflection[0]}, {"right", s.rail_deflection[1]}};
-    if (s.two_point != analysis::TwoPointStatus::none)
-      j["two_point_y_range"] = {finite_or_null(s.two_point_y_range[0]), finite_or_null(s.two_point_y_range[1])};
-  }
-  return j;
-}
-
 void run(const SteadyOptions& o) {
   io::Case c = io::read_case(o.case_file, o.set);
   const bool flexible = c.model.rails.flexible;
@@ -88,7 +63,7 @@ void run(const SteadyOptions& o) {
   if (o.y_grid.empty() && o.yaw_grid.empty() && o.radii.empty() && o.lateral_force_grid.empty()) {
     const dynamics::WheelsetModel m(c.model, c.geometry, c.track);
     const analysis::SteadyState s = analysis::steady_state(m, {o.y, o.yaw, o.station, mode, o.lateral_force});
-    nlohmann::json j = to_json(s, flexible);
+    nlohmann::json j = io::steady_json(s, flexible);
     j["yaw"] = o.yaw;
     if (o.json) fmt::print("{}\n", j.dump());
     else fmt::print("{}\n", j.dump(2));

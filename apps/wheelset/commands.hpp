@@ -32,9 +32,6 @@ void register_bifurcation(CLI::App& app);
 void register_sweep(CLI::App& app);
 void register_cache(CLI::App& app);
 
-/// The case's simulation options at a speed; `distance` > 0 [m] sets the end time to distance / speed.
-solve::SimulationOptions simulation_at(const io::Case& c, double speed, double distance);
-
 /// Runs the Python module wheelset_py.<module> (scripts/wheelset_py, python3-matplotlib) on a directory to draw its
 /// figures; prints a warning and continues when the module or matplotlib is unavailable.
 void run_script(const std::string& module, const std::filesystem::path& dir);

@@ -11,6 +11,8 @@ import subprocess
 import sys
 import time
 
+import wheelset
+
 from .plotting import plt, save
 from .figures import motion, runs as run_figures, steering
 from .figures.runs import CASE_COLOUR
@@ -74,6 +76,18 @@ class Study:
             raise SystemExit(f"study: '{' '.join(cmd)}' failed with exit code {p.returncode}:\n{p.stderr}")
         return json.loads(p.stdout) if json_out else p.stdout
 
+    def call(self, step, fn, *args, **kwargs):
+        """Calls a function of the Python module wheelset (the same C++ code as the tool), timed as `step`; its
+        errors end the study with the tool's message."""
+        self.progress(step)
+        t0 = time.monotonic()
+        try:
+            out = fn(*args, **kwargs)
+        except (wheelset.InputError, wheelset.IoError) as e:
+            raise SystemExit(f"study: {step} failed: {e}")
+        self.times[step] = time.monotonic() - t0
+        return out
+
     def save(self, fig, stem, caption):
         save(fig, self.out, stem, dpi=110)
         self.figures.append((stem, caption))
@@ -94,11 +108,18 @@ def contact_geometry(s):
         s.figures.append((f"geometry/{stem}", f"{cap} (AAR 1:20 on 136RE, reconstructions)."))
 
 
+def linear_summary(s, step, speeds):
+    """The linear analysis at a few speeds, from the Python module: what `wheelset stability --json` prints."""
+    out = s.call(step, wheelset.stability, CG, speeds)
+    out.pop("modes")  # every eigenvalue as arrays; the report needs only the hunting mode
+    return out
+
+
 def linear_stability(s):
     """1. Linear stability (classical linear analysis: Kalker linear creep, coefficients at the static load)."""
     speeds = "0.2:40:20" if s.quick else "0.2:40:80"
     s.r["stability"] = s.tool("linear stability", ["stability", CG, "--speeds", speeds, "--out", s.path("stability")])
-    s.r["stability_30"] = s.tool("hunting frequency at 30 m/s", ["stability", CG, "--speeds", "30,30.5"])
+    s.r["stability_30"] = linear_summary(s, "hunting frequency at 30 m/s", [30, 30.5])
     s.data["eigenvalues"], _ = read_csv(s.path("stability", "eigenvalues.csv"))
     fig, ax = plt.subplots(figsize=(7, 5))
     root_locus(ax, s.data["eigenvalues"], critical_speed=s.r["stability"]["critical_speed"],
@@ -115,8 +136,7 @@ def limit_cycles(s):
     s.r["limit_cycles"] = s.tool("limit cycles", ["limit-cycle", CG, "--speeds", ",".join(f"{v:g}" for v in speeds),
                                                   "--initial-y", ",".join(f"{y:g}" for y in offsets),
                                                   "--out", s.path("limit_cycles"), "--distance", s.distance()])
-    s.r["linear_at_table_speeds"] = s.tool("linear hunting frequencies", ["stability", CG, "--speeds",
-                                                                          ",".join(f"{v:g}" for v in speeds)])
+    s.r["linear_at_table_speeds"] = linear_summary(s, "linear hunting frequencies", speeds)
     with open(s.path("limit_cycles", "limit_cycles.json")) as f:
         cycles = json.load(f)
     fig, ax = plt.subplots(figsize=(8, 5.5))

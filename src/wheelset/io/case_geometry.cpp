@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 
 #include "wheelset/core/error.hpp"
 #include "wheelset/geometry/contact_search.hpp"
@@ -40,7 +42,18 @@ profile::Profile rail_profile(Section& s, const std::string& key, const std::str
   return io::read_profile(p, o);
 }
 
-std::string profile_file(const std::string& name) { return std::string(WHEELSET_DATA_DIR) + "/profiles/" + name; }
+/// The shipped data (docs/install.md): $WHEELSET_DATA_DIR, else the source tree's data/ where it exists (a build
+/// tree), else the installed copy under the install prefix.
+const std::string& data_dir() {
+  static const std::string dir = [] {
+    if (const char* e = std::getenv("WHEELSET_DATA_DIR"); e && *e) return std::string(e);
+    if (std::filesystem::is_directory(WHEELSET_SOURCE_DATA_DIR)) return std::string(WHEELSET_SOURCE_DATA_DIR);
+    return std::string(WHEELSET_INSTALLED_DATA_DIR);
+  }();
+  return dir;
+}
+
+std::string profile_file(const std::string& name) { return data_dir() + "/profiles/" + name; }
 
 }  // namespace
 

@@ -1,0 +1,96 @@
+#include "wheelset/io/analyses.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "wheelset/analysis/stability.hpp"
+#include "wheelset/core/error.hpp"
+#include "wheelset/dynamics/elastic_model.hpp"
+#include "wheelset/io/run_output.hpp"
+
+namespace wheelset::io {
+
+solve::SimulationOptions simulation_at(const Case& c, double speed, double distance) {
+  solve::SimulationOptions s = c.simulation;
+  if (distance > 0) s.end_time = distance / speed;
+  return s;
+}
+
+analysis::LimitCycleResult limit_cycle_run(const Case& c, double speed, double y0, double distance) {
+  require_positive(speed, "speed", "m/s");
+  require_non_negative(distance, "distance", "m");
+  dynamics::ModelConfig cfg = c.model;
+  cfg.speed = speed;
+  solve::InitialState s0 = c.initial;
+  s0.y = require_finite(y0, "initial lateral offset", "m");
+  const solve::SimulationOptions sim = simulation_at(c, speed, distance);
+  if (cfg.contact.normal == "elastic")
+    return analysis::limit_cycle(dynamics::ElasticModel(cfg, c.profiles, c.track), s0, sim);
+  return analysis::limit_cycle(dynamics::WheelsetModel(cfg, c.geometry, c.track), s0, sim);
+}
+
+nlohmann::json steady_json(const analysis::SteadyState& s, bool flexible) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (int c = 0; c < s.e.contacts; ++c) {
+    const dynamics::ContactState& k = s.e.contact[c];
+    contacts.push_back({{"wheel", k.wheel == 0 ? "left" : "right"}, {"flange", k.geometry.flange}, {"N", k.N},
+                        {"xi", k.xi}, {"eta", k.eta}, {"spin", k.spin}, {"Fx", k.Fx}, {"Fy", k.Fy}, {"Mz", k.Mz}});
+  }
+  nlohmann::json j = {{"converged", s.converged}, {"message", s.message}, {"beta", s.beta}, {"beta_fraction", s.beta_fraction},
+          {"required_lateral_force", s.required_lateral_force}, {"required_yaw_moment", s.required_yaw_moment},
+          {"LV", {{"left", s.e.LV[0]}, {"right", s.e.LV[1]}}}, {"lateral_force_norm", s.lateral_force_norm},
+          {"yaw_moment_norm", s.yaw_moment_norm}, {"contacts", contacts}, {"y", s.y},
+          {"two_point", analysis::two_point_status_name(s.two_point)},
+          {"two_point_range", s.two_point == analysis::TwoPointStatus::none
+                                  ? nlohmann::json(nullptr)
+                                  : nlohmann::json{finite_or_null(s.two_point_range[0]),
+                                                   finite_or_null(s.two_point_range[1])}}};
+  if (flexible) {
+    j["rail_deflection"] = {{"left", s.rail_deflection[0]}, {"right", s.rail_deflection[1]}};
+    if (s.two_point != analysis::TwoPointStatus::none)
+      j["two_point_y_range"] = {finite_or_null(s.two_point_y_range[0]), finite_or_null(s.two_point_y_range[1])};
+  }
+  return j;
+}
+
+StabilityReport stability_report(const Case& c, const std::vector<double>& speeds, const std::string& method_name,
+                                 const std::string& name) {
+  if (speeds.empty()) throw InputError("stability: no speeds given");
+  for (double v : speeds) require_positive(v, "speed", "m/s");
+  const analysis::LinearMethod method = analysis::linear_method_from_name(method_name);
+  const dynamics::WheelsetModel model(analysis::linear_config(c.model, method), c.geometry, c.track);
+
+  StabilityReport out;
+  out.csv = fmt::format("# wheelset stability of {} ({} linear analysis)\n", name, method_name);
+  out.csv += "speed [m/s],mode [-],real [1/s],imag [1/s],frequency [Hz],damping_ratio [-],hunting [-]\n";
+  nlohmann::json hunting = nlohmann::json::array(), failed = nlohmann::json::array();
+  for (double v : speeds) {
+    const analysis::StabilityPoint p = analysis::stability_at(model, v);
+    if (!p.ok) {  // that speed's outcome; the other speeds are kept
+      failed.push_back({{"speed", v}, {"message", p.message}});
+      continue;
+    }
+    int i = 0;
+    for (const analysis::Mode& m : p.modes) {
+      const bool h = p.has_hunting && m.eigenvalue == p.hunting.eigenvalue;
+      out.csv += fmt::format("{:.6g},{},{:.9g},{:.9g},{:.9g},{:.6g},{}\n", v, i++, m.eigenvalue.real(),
+                             m.eigenvalue.imag(), m.frequency, m.damping_ratio, h ? 1 : 0);
+    }
+    if (p.has_hunting)
+      hunting.push_back({{"speed", v}, {"frequency", p.hunting.frequency}, {"real", p.hunting.eigenvalue.real()},
+                         {"damping_ratio", p.hunting.damping_ratio}});
+  }
+  const analysis::CriticalSpeed cs =
+      analysis::critical_speed(model, speeds.front(), speeds.back(), static_cast<int>(speeds.size()), 1e-3);
+  out.json = {{"method", method_name},
+              {"critical_speed", cs.found ? nlohmann::json(cs.speed) : nlohmann::json()},
+              {"critical_frequency", cs.found ? nlohmann::json(cs.frequency) : nlohmann::json()},
+              {"message", cs.summary.message},
+              {"search", solve::to_string(cs.summary.termination)},
+              {"hunting", hunting},
+              {"failed", failed}};
+  return out;
+}
+
+}  // namespace wheelset::io
