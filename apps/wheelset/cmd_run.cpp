@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "wheelset/core/atomic_file.hpp"
+#include "wheelset/core/error.hpp"
 #include "wheelset/io/case_file.hpp"
 #include "wheelset/io/run_case.hpp"
 
@@ -25,11 +26,18 @@ struct RunOptions {
 
 int run(const RunOptions& o) {
   const io::Case c = io::read_case(o.case_file, o.set);
+  const std::filesystem::path dir(o.out);
+  // A previous run's result set goes before this one starts: a folder never holds one run's time series beside
+  // another's summary. summary.json is written last, so a folder without it is a run that did not finish writing.
+  for (const char* name : {"summary.json", "timeseries.csv", "timeseries.npy", "criteria.csv"}) {
+    std::error_code ec;
+    std::filesystem::remove(dir / name, ec);
+    if (ec) throw IoError(fmt::format("cannot remove the previous result {}: {}", (dir / name).string(), ec.message()));
+  }
   io::RunRecord rec = io::run_case(c, true, o.npy);
   rec.summary["case"] = o.case_file;
   rec.summary["title"] = c.title;
   rec.summary["overrides"] = o.set;
-  const std::filesystem::path dir(o.out);
   core::write_file_atomic(dir / "timeseries.csv", rec.timeseries);
   if (o.npy) core::write_file_atomic(dir / "timeseries.npy", rec.timeseries_npy);
   core::write_file_atomic(dir / "criteria.csv", rec.criteria_series);

@@ -18,6 +18,7 @@
 #include "commands.hpp"
 #include "ranges.hpp"
 #include "wheelset/core/atomic_file.hpp"
+#include "wheelset/core/interrupt.hpp"
 #include "wheelset/core/error.hpp"
 #include "wheelset/core/parse.hpp"
 #include "wheelset/io/sweep.hpp"
@@ -160,8 +161,13 @@ void run(const SweepOptions& o) {
                shard, shards, jobs);
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, jobs);
     tbb::parallel_for(std::size_t{0}, pending.size(), [&](std::size_t i) {
+      if (core::stop_signal()) return;  // interrupted: the points not begun stay to run (a resume runs them)
       nlohmann::json& row = rows[static_cast<std::size_t>(pending[i]->index)];
       row = io::run_point(o.case_file, o.set, *pending[i]);
+      if (row["outcome"] == "interrupted") {  // not a result of the point: it is run again on resume
+        row = nullptr;
+        return;
+      }
       core::write_file_atomic(io::point_file(dir, pending[i]->index), row.dump(2) + "\n");
       if (row["outcome"] == "error") ++failed;
       const int d = ++done;
@@ -195,6 +201,7 @@ void run(const SweepOptions& o) {
   summary["missing"] = nlohmann::json(std::vector<int>(missing.begin(), missing.begin() + std::min<std::size_t>(missing.size(), 100)));
   summary["axes"] = nlohmann::json::array();
   for (const io::SweepAxis& a : axes) summary["axes"].push_back({{"key", a.key}, {"values", a.values}});
+  if (core::stop_signal()) summary["interrupted"] = core::stop_message();  // the missing points are to run
   core::write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
   std::string counts;
   for (const auto& [k, n] : outcomes) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, k);

@@ -17,6 +17,7 @@ enum ExitCode : int {
   kBadInput = 2,       ///< bad command line, case file or profile: the message names the value
   kIoError = 3,        ///< a file could not be read or written
   kSimulationFailed = 4,  ///< the integration failed (results up to the failure are written)
+  kInterrupted = 128,     ///< + the signal: SIGINT (130) or SIGTERM (143) stopped the runs (results written)
 };
 
 void register_hertz(CLI::App& app);

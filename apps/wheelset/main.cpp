@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "wheelset/core/error.hpp"
+#include "wheelset/core/interrupt.hpp"
 
 int main(int argc, char** argv) {
   using namespace wheelset::cli;
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   register_bifurcation(app);
   register_sweep(app);
   register_cache(app);
+  wheelset::core::install_stop_handlers();
 
   try {
     if (argc > 1 && argv[1][0] != '-') {
@@ -37,6 +39,11 @@ int main(int argc, char** argv) {
       }
     }
     app.parse(argc, argv);
+    if (const int sig = wheelset::core::stop_signal()) {  // what was computed is written: say so, exit 128 + sig
+      fmt::print(stderr, "wheelset: {}: the runs stopped at their next step; their results up to there are written "
+                         "(termination \"interrupted\")\n", wheelset::core::stop_message());
+      return kInterrupted + sig;
+    }
   } catch (const CLI::ParseError& e) {
     // --help and --version are "errors" with exit code 0 in CLI11.
     if (e.get_exit_code() == 0) return app.exit(e);

@@ -22,7 +22,7 @@ struct CircularCase {
 class CircularWheelOnCircularRail : public ::testing::TestWithParam<CircularCase> {};
 
 TEST_P(CircularWheelOnCircularRail, MatchesTheCentreDistanceClosedForm) {
-  const auto [Rw, Rr, d0] = GetParam();
+  const double Rw = GetParam().Rw, Rr = GetParam().Rr, d0 = GetParam().delta0;  // (clang 14 cannot capture bindings)
   const double a = 0.75, r0 = 0.46;
   geometry::SetupInput in;
   for (int i = 0; i < 2; ++i) {

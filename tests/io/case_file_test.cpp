@@ -70,6 +70,20 @@ TEST(CaseFile, UnknownKeyAndWrongTypeAreErrors) {
   EXPECT_NE(m.find("must be a number in kg"), std::string::npos) << m;
 }
 
+// Issue 16: a count beyond int became another number (9999999999 -> 1410065407 iterations); a sample count beyond
+// memory ended in std::bad_alloc after the table build.
+TEST(CaseFile, CountsAreCheckedAgainstTheirRangeBeforeUse) {
+  std::string m = error_of(kGood, {"contact.max_iterations=9999999999"});
+  EXPECT_NE(m.find("contact.max_iterations': = 9999999999: must be between 1 and 10000"), std::string::npos) << m;
+  m = error_of(kGood, {"simulation.output_interval=1e-12"});
+  EXPECT_NE(m.find("simulation.output_interval': = 1e-12 s with end_time = 1 s gives 1e+12 samples, more than "
+                   "max_samples = 1000000"), std::string::npos) << m;
+  EXPECT_EQ(error_of(kGood, {"simulation.output_interval=1e-6"}), "");  // exactly 10^6 samples: allowed
+  EXPECT_NE(error_of(kGood, {"simulation.output_interval=1e-7"}).find("more than max_samples"), std::string::npos);
+  EXPECT_EQ(error_of(kGood, {"simulation.output_interval=1e-7", "simulation.max_samples=10000000"}), "");
+  EXPECT_NE(error_of(kGood, {"simulation.max_samples=0"}).find("must be between 1 and 100000000"), std::string::npos);
+}
+
 TEST(CaseFile, AnImpulseFreeJumpNeedsSingleContact) {
   const std::string m = error_of(kGood, {"contact.two_point=true", "contact.jump_impact=false"});
   EXPECT_NE(m.find("contact.jump_impact"), std::string::npos) << m;

@@ -18,6 +18,7 @@ std::string_view outcome_name(CycleOutcome o) {
     case CycleOutcome::derailed: return "derailed";
     case CycleOutcome::not_settled: return "not_settled";
     case CycleOutcome::failure: return "failure";
+    case CycleOutcome::interrupted: return "interrupted";
   }
   return "?";
 }
@@ -284,6 +285,7 @@ void classify(LimitCycleResult& r, const CycleDetector& det, const RunEnd& end) 
     case solve::Termination::derailed: r.verdict.outcome = CycleOutcome::derailed; break;
     case solve::Termination::integrator_failure:
     case solve::Termination::model_failure: r.verdict.outcome = CycleOutcome::failure; break;
+    case solve::Termination::interrupted: r.verdict.outcome = CycleOutcome::interrupted; break;
     case solve::Termination::end_time:
     case solve::Termination::monitor: break;
   }

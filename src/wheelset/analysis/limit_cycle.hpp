@@ -15,7 +15,9 @@
 
 namespace wheelset::analysis {
 
-enum class CycleOutcome { limit_cycle, decay, growth, irregular, wheel_lift, wheel_climb, derailed, not_settled, failure };
+/// interrupted: SIGINT or SIGTERM stopped the run (core/interrupt.hpp); no verdict.
+enum class CycleOutcome { limit_cycle, decay, growth, irregular, wheel_lift, wheel_climb, derailed, not_settled, failure,
+                          interrupted };
 std::string_view outcome_name(CycleOutcome o);
 
 /// Every threshold of the classification. The defaults are the ones the CLI and the studies use.

@@ -48,8 +48,7 @@ void read_contact(Section& s, dynamics::ContactModel& c) {
   }
   c.spin_moment = s.boolean("spin_moment", c.spin_moment);
   c.normal_tolerance = s.positive("normal_tolerance", "-", c.normal_tolerance);
-  c.max_iterations = static_cast<int>(s.integer("max_iterations", c.max_iterations));
-  if (c.max_iterations < 1) s.fail("max_iterations", "must be >= 1");
+  c.max_iterations = static_cast<int>(s.integer_in("max_iterations", 1, 10000, c.max_iterations));
   s.finish();
 }
 
@@ -162,6 +161,12 @@ void read_simulation(Section& s, dynamics::ModelConfig& model, solve::Simulation
   model.speed = s.positive("speed", "m/s");
   o.end_time = s.positive("end_time", "s");
   o.output_interval = s.positive("output_interval", "s", 0.002);
+  // Every sample is kept for the criteria and written: the cap keeps a run within memory (docs/cases.md).
+  const long max_samples = s.integer_in("max_samples", 1, 100'000'000, 1'000'000);
+  if (o.end_time / o.output_interval > static_cast<double>(max_samples))
+    s.fail("output_interval", fmt::format("= {} s with end_time = {} s gives {:.3g} samples, more than max_samples = {} "
+                                          "(raise output_interval or max_samples, or shorten end_time)",
+                                          o.output_interval, o.end_time, o.end_time / o.output_interval, max_samples));
   o.integrator.method = solve::method_from_name(
       s.choice("method", {"rkf45", "dormand-prince", "cash-karp", "verner", "sdirk"}, "rkf45"));
   o.integrator.rtol = s.positive("rtol", "-", 1e-6);

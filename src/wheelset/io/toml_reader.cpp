@@ -138,6 +138,12 @@ long Section::integer(std::string_view key, std::optional<long> fallback) {
   return static_cast<long>(*n->value<int64_t>());
 }
 
+long Section::integer_in(std::string_view key, long lo, long hi, std::optional<long> fallback) {
+  const long v = integer(key, fallback);
+  if (v < lo || v > hi) fail(key, fmt::format("= {}: must be between {} and {}", v, lo, hi));
+  return v;
+}
+
 bool Section::boolean(std::string_view key, std::optional<bool> fallback) {
   const toml::node* n = get(key);
   if (!n) {

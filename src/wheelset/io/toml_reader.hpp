@@ -37,6 +37,8 @@ class Section {
   double in_range(std::string_view key, std::string_view unit, double lo, double hi,
                   std::optional<double> fallback = std::nullopt);
   long integer(std::string_view key, std::optional<long> fallback = std::nullopt);
+  /// An integer in [lo, hi] (a count or a cap: the message names the range).
+  long integer_in(std::string_view key, long lo, long hi, std::optional<long> fallback = std::nullopt);
   bool boolean(std::string_view key, std::optional<bool> fallback = std::nullopt);
   std::string string(std::string_view key, std::optional<std::string> fallback = std::nullopt);
   /// A string that must be one of `choices`.

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "wheelset/core/error.hpp"
+#include "wheelset/core/interrupt.hpp"
 
 namespace wheelset::solve {
 
@@ -21,6 +22,7 @@ std::string_view termination_name(Termination t) {
     case Termination::model_failure: return "model_failure";
     case Termination::monitor: return "monitor";
     case Termination::derailed: return "derailed";
+    case Termination::interrupted: return "interrupted";
   }
   return "?";
 }
@@ -142,9 +144,15 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
       res.min_N[i] = std::min(res.min_N[i], wheel_normal_force(e, i));
     }
   };
-  std::string stop_reason;  // set when the monitor stops the run
+  std::string stop_reason;  // set when the monitor or a stop request (SIGINT, SIGTERM) stops the run
+  bool interrupted = false;
   ode.observe = [&](double t, const double* xs, const Evaluation& e) {
     record(xs, e);
+    if (core::stop_signal() != 0) {
+      interrupted = true;
+      stop_reason = core::stop_message();
+      return false;
+    }
     if (!monitor) return true;
     std::optional<std::string> why = monitor(t, xs, e);
     if (why) stop_reason = std::move(*why);
@@ -199,7 +207,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     }
     if (r.status == AdvanceStatus::stopped) {
       emit(t);
-      return finish(Termination::monitor, t, stop_reason);
+      return finish(interrupted ? Termination::interrupted : Termination::monitor, t, stop_reason);
     }
     if (r.status == AdvanceStatus::event) {
       const bool go_on = observe_before_event(t);
@@ -221,7 +229,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
       }
       if (!ode.observe(t, x.data(), at_event) || !go_on) {
         emit(t);
-        return finish(Termination::monitor, t, stop_reason);
+        return finish(interrupted ? Termination::interrupted : Termination::monitor, t, stop_reason);
       }
       ode.start_step(t, x.data(), dx.data());
       integ.reset(t, x);

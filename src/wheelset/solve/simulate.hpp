@@ -30,7 +30,9 @@ struct SimulationOptions {
   bool stop_on_climb = true;
 };
 
-enum class Termination { end_time, wheel_lift, wheel_climb, integrator_failure, model_failure, monitor, derailed };
+/// How a run ended. `interrupted`: SIGINT or SIGTERM asked to stop (core/interrupt.hpp); the run ends after the
+/// step in progress, with everything up to it.
+enum class Termination { end_time, wheel_lift, wheel_climb, integrator_failure, model_failure, monitor, derailed, interrupted };
 std::string_view termination_name(Termination t);
 
 /// A change of contact during the run (time, kind, wheel): dynamics/contact_automaton.hpp.

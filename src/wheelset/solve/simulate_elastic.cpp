@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "wheelset/core/error.hpp"
+#include "wheelset/core/interrupt.hpp"
 #include "wheelset/solve/nonlinear.hpp"
 
 namespace wheelset::solve {
@@ -154,9 +155,15 @@ ElasticResult simulate_elastic(const ElasticModel& model, const std::vector<doub
       res.max_penetration = std::max(res.max_penetration, e.patch[static_cast<std::size_t>(k)].penetration);
     if (e.non_hertzian > 0) ++res.non_hertzian;
   };
-  std::string stop_reason;  // set when the monitor stops the run
+  std::string stop_reason;  // set when the monitor or a stop request (SIGINT, SIGTERM) stops the run
+  bool interrupted = false;
   ode.observe = [&](double t, const double* xs, const ElasticEvaluation& e) {
     record(xs, e);
+    if (core::stop_signal() != 0) {
+      interrupted = true;
+      stop_reason = core::stop_message();
+      return false;
+    }
     if (!monitor) return true;
     std::optional<std::string> why = monitor(t, xs, e);
     if (why) stop_reason = std::move(*why);
@@ -204,7 +211,7 @@ ElasticResult simulate_elastic(const ElasticModel& model, const std::vector<doub
     }
     if (r.status == AdvanceStatus::stopped) {
       emit(t);
-      return finish(Termination::monitor, t, stop_reason);
+      return finish(interrupted ? Termination::interrupted : Termination::monitor, t, stop_reason);
     }
     if (r.status == AdvanceStatus::event) {
       ElasticEvaluation e;
