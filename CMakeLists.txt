@@ -10,6 +10,7 @@ option(WHEELSET_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(WHEELSET_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(WHEELSET_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
 option(WHEELSET_BUILD_PYTHON "Build the Python module wheelset (pybind11)" ${PROJECT_IS_TOP_LEVEL})
+option(WHEELSET_BUILD_FUZZ "Build the libFuzzer targets (clang, with -fsanitize=fuzzer-no-link on the whole build)" OFF)
 include(GNUInstallDirs)
 
 # All dependencies come from Debian packages (scripts/install-deps).
@@ -24,7 +25,7 @@ find_package(TBB REQUIRED)
 add_library(wheelset_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at -O3 (GCC bug 105329).
 target_compile_options(wheelset_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-                       -Wno-restrict $<$<BOOL:${WHEELSET_WARNINGS_AS_ERRORS}>:-Werror>)
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${WHEELSET_WARNINGS_AS_ERRORS}>:-Werror>)
 
 # Where the shipped data (profiles, coefficient tables) lives, for the tests and the default search path; and where
 # `cmake --install` puts it (share/wheelset/data).
@@ -61,6 +62,12 @@ if(WHEELSET_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(WHEELSET_BUILD_FUZZ)
+  if(NOT WHEELSET_BUILD_TESTS)
+    message(FATAL_ERROR "WHEELSET_BUILD_FUZZ needs WHEELSET_BUILD_TESTS (the fuzz runs are tests)")
+  endif()
+  add_subdirectory(fuzz)
 endif()
 if(WHEELSET_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -63,6 +63,12 @@ endif()
 add_test(NAME package_downstream COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/package/check.sh" "${PROJECT_BINARY_DIR}")
 set_tests_properties(package_downstream PROPERTIES LABELS package TIMEOUT 600)
 
+# Malformed inputs as a new user tries them (label "cli", so also under the sanitizers): each refused with its exit
+# code and a message naming the cause, none a crash, hang or partial result (scripts/probe_inputs.py, docs/hardening.md).
+add_test(NAME malformed_inputs COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/scripts/probe_inputs.py"
+         --exe "$<TARGET_FILE:wheelset_cli>" --jobs 2)
+set_tests_properties(malformed_inputs PROPERTIES LABELS cli TIMEOUT 600 ENVIRONMENT "${test_env}")
+
 # The regression tier (label "regression"): the paper's cases and the examples against blessed outputs
 # (tests/regression/blessed, re-blessed with scripts/regression.py bless; tolerances in that script).
 add_test(NAME regression_blessed_outputs

@@ -55,7 +55,8 @@ void run(const CreepOptions& o) {
     return;
   }
 
-  if (o.points < 2) throw InputError(fmt::format("--points must be >= 2, got {}", o.points));
+  if (o.points < 2 || o.points > 1'000'000)
+    throw InputError(fmt::format("--points must be between 2 and 1000000, got {}", o.points));
   require_finite(o.from, "--from", o.sweep == "spin" ? "1/m" : "");
   require_finite(o.to, "--to", o.sweep == "spin" ? "1/m" : "");
   if (o.out.empty()) throw InputError("--sweep needs --out FILE.csv");

@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -47,7 +48,7 @@ struct GeometryOptions {
   double spacing = unset, clearance = unset;
   double gauge = geometry::european.gauge, gauge_depth = geometry::european.gauge_depth, rail_origin_y = unset;
   std::string inclination;  // "1:40", "none", or radians; default: 1:40, none for pre-inclined built-in rails
-  double y_range = unset, y_min = unset, y_max = unset, step = geometry::SearchOptions{}.step;
+  double y_range = unset, y_min = unset, y_max = unset, step = unset;
   double flange_angle_threshold = unset, two_point_tolerance = unset;
   bool no_yaw = false;
   std::vector<double> amplitudes;  // m
@@ -126,10 +127,24 @@ Setup case_setup(const GeometryOptions& o) {
   u.rail_left = d.rail_names[0];
   u.rail_right = d.rail_names[1];
   // Command-line values of these keys apply when the section does not give them (the other keys take the case
-  // file's defaults).
-  if (!s.has("two_point_tolerance") && !std::isnan(o.two_point_tolerance)) u.opt.two_point_tolerance = o.two_point_tolerance;
-  if (!s.has("flange_angle_threshold") && !std::isnan(o.flange_angle_threshold))
-    u.opt.flange_angle_threshold = o.flange_angle_threshold;
+  // file's defaults); where it does, the flag would be ignored, so it is refused.
+  const std::pair<const char*, double> flags[] = {{"two_point_tolerance", o.two_point_tolerance},
+                                                  {"flange_angle_threshold", o.flange_angle_threshold},
+                                                  {"step", o.step},
+                                                  {"y_range", o.y_range},
+                                                  {"flange_clearance", o.clearance},
+                                                  {"flange_back_spacing", o.spacing}};
+  for (const auto& [key, v] : flags) {
+    std::string flag = std::string("--") + key;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    if (!std::isnan(v) && s.has(key))
+      throw InputError(fmt::format("{} {}: the case file sets geometry.{}, which the flag would not change (use "
+                                   "--set geometry.{}=VALUE)", flag, v, key, key));
+  }
+  if (!std::isnan(o.two_point_tolerance)) u.opt.two_point_tolerance = o.two_point_tolerance;
+  if (!std::isnan(o.flange_angle_threshold)) u.opt.flange_angle_threshold = o.flange_angle_threshold;
+  if (!std::isnan(o.step)) u.opt.step = o.step;
+  if (!std::isnan(o.y_range)) u.opt.y_min = -(u.opt.y_max = require_positive(o.y_range, "--y-range", "m"));
   u.clearance = d.flange_clearance ? *d.flange_clearance : o.clearance;
   u.spacing = s.has("flange_back_spacing") ? u.in.flange_back_spacing : o.spacing;
   if (std::isnan(u.clearance) && std::isnan(u.spacing)) u.spacing = u.in.flange_back_spacing;  // the case default
@@ -175,12 +190,14 @@ int run(GeometryOptions o) {
   geometry::SearchOptions& opt = setup.opt;
   if (!from_case) {
     if (!std::isnan(o.y_range)) opt.y_min = -(opt.y_max = require_positive(o.y_range, "--y-range", "m"));
-    opt.step = o.step;
+    if (!std::isnan(o.step)) opt.step = o.step;
     if (!std::isnan(o.flange_angle_threshold)) opt.flange_angle_threshold = o.flange_angle_threshold;
     if (!std::isnan(o.two_point_tolerance)) opt.two_point_tolerance = o.two_point_tolerance;
     setup.clearance = o.clearance;
     setup.spacing = o.spacing;
   }
+  if (!(opt.step >= 1e-6 && opt.step <= 1e-3))
+    throw InputError(fmt::format("--step must be in [1e-06, 0.001] m, got {} m", opt.step));
   if (!std::isnan(o.y_min)) opt.y_min = o.y_min;
   if (!std::isnan(o.y_max)) opt.y_max = o.y_max;
   opt.yaw_terms = !o.no_yaw;
@@ -345,7 +362,7 @@ void register_geometry(CLI::App& app) {
   c->add_option("--y-range", o->y_range, "table range +-y [m] (default 0.06, the table stops at the climb limit)");
   c->add_option("--y-min", o->y_min, "lower end of the table [m]");
   c->add_option("--y-max", o->y_max, "upper end of the table [m]");
-  c->add_option("--step", o->step, "table step [m]")->capture_default_str();
+  c->add_option("--step", o->step, "table step [m], 1e-6 to 1e-3 (default 5e-5)");
   c->add_option("--flange-angle-threshold", o->flange_angle_threshold, "contact angle counted as flange contact "
                                                                        "[rad] (default 0.5236 = 30 deg)");
   c->add_option("--two-point-tolerance", o->two_point_tolerance, "gap below which a second contact touches [m] "

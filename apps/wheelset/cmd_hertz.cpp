@@ -34,6 +34,7 @@ void run(const HertzOptions& o) {
   if (have_AB == have_radii)
     throw InputError("give either --A and --B, or --wheel-radius, --wheel-transverse-radius and --rail-transverse-radius");
   if (have_AB) {
+    if (std::isnan(o.A) || std::isnan(o.B)) throw InputError("give both --A and --B (the gap coefficients)");
     k.A = require_finite(o.A, "--A", "1/m");
     k.B = require_finite(o.B, "--B", "1/m");
   } else {

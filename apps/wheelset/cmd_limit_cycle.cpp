@@ -33,6 +33,9 @@ void run(const LimitCycleCliOptions& o) {
   const std::vector<double> y0s = parse_values(o.initial_y, "--initial-y");
   for (double v : speeds) require_positive(v, "--speeds value", "m/s");
   require_non_negative(o.distance, "--distance", "m");
+  if (speeds.size() * y0s.size() > 10'000)
+    throw InputError(fmt::format("--speeds x --initial-y gives {} x {} = {} runs, more than 10000: split the table",
+                                 speeds.size(), y0s.size(), speeds.size() * y0s.size()));
   struct Job {
     double speed, y0;
     analysis::LimitCycleResult result;

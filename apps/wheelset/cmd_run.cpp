@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <cstdlib>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ struct RunOptions {
 };
 
 int run(const RunOptions& o) {
+  if (o.out.empty()) throw InputError("--out must name the output folder (it is empty)");
   const io::Case c = io::read_case(o.case_file, o.set);
   const std::filesystem::path dir(o.out);
   // A previous run's result set goes before this one starts: a folder never holds one run's time series beside
@@ -34,12 +36,17 @@ int run(const RunOptions& o) {
     std::filesystem::remove(dir / name, ec);
     if (ec) throw IoError(fmt::format("cannot remove the previous result {}: {}", (dir / name).string(), ec.message()));
   }
-  io::RunRecord rec = io::run_case(c, true, o.npy);
+  // The time series streams to its temporary files as the run goes: a long run is never held whole in memory.
+  core::AtomicFile csv(dir / "timeseries.csv");
+  std::optional<core::AtomicFile> npy;
+  if (o.npy) npy.emplace(dir / "timeseries.npy");
+  const io::SeriesFiles files{&csv, npy ? &*npy : nullptr};
+  io::RunRecord rec = io::run_case(c, true, o.npy, &files);
   rec.summary["case"] = o.case_file;
   rec.summary["title"] = c.title;
   rec.summary["overrides"] = o.set;
-  core::write_file_atomic(dir / "timeseries.csv", rec.timeseries);
-  if (o.npy) core::write_file_atomic(dir / "timeseries.npy", rec.timeseries_npy);
+  csv.commit();
+  if (npy) npy->commit();
   core::write_file_atomic(dir / "criteria.csv", rec.criteria_series);
   core::write_file_atomic(dir / "summary.json", rec.summary.dump(2) + "\n");
   if (o.plot) run_script("plot_run", dir);

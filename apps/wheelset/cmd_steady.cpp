@@ -81,6 +81,9 @@ void run(const SteadyOptions& o) {
                                          ? std::vector<double>{o.lateral_force}
                                          : parse_values(o.lateral_force_grid, "--lateral-force-grid");
   const std::size_t outer = two ? forces.size() : ys.size();
+  if (radii.size() * outer * yaws.size() > 100'000)
+    throw InputError(fmt::format("the grid has {} points, more than 100000: use fewer values in --y-grid, --yaw-grid, "
+                                 "--radii or --lateral-force-grid", radii.size() * outer * yaws.size()));
   std::string csv = fmt::format("# wheelset steady-state grid of {}\n", o.case_file);
   csv += "radius [m],y [m],yaw [rad],converged [-],beta [rad/s],beta_fraction [-],required_lateral_force [N],"
          "required_yaw_moment [N m],N_left [N],N_right [N],N_second [N],LV_left [-],LV_right [-],"

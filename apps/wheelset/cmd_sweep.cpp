@@ -129,6 +129,7 @@ void run(const SweepOptions& o) {
     }
     if (!readable) throw InputError(first_error);
   }
+  if (o.out.empty()) throw InputError("--out must name the sweep folder (it is empty)");
   const std::filesystem::path dir(o.out);
   nlohmann::json manifest = {{"case", std::filesystem::absolute(o.case_file).lexically_normal().string()},
                              {"set", o.set},

@@ -198,5 +198,5 @@ def test_the_dask_sweep_on_a_local_cluster_equals_the_points_run_here():
     pts.append({"simulation.speed": -1.0})  # a failed point is that point's row
     rows = dask_sweep.sweep(dask_sweep.CASE, pts, workers=2)
     assert rows == [dask_sweep.run_point(dask_sweep.CASE, p) for p in pts]
-    assert rows[-1]["termination"] == "error" and "must be > 0" in rows[-1]["error"]
+    assert rows[-1]["termination"] == "error" and "must be in [0.01, 200]" in rows[-1]["error"]
     assert [r["termination"] for r in rows[:-1]] == ["end_time"] * 4

@@ -83,11 +83,16 @@ TEST(CliGeometryCase, CommandLineValuesApplyWhereTheSectionIsSilent) {
   ASSERT_EQ(a.r.code, 0) << a.r.err;
   EXPECT_DOUBLE_EQ(a.j["flange_angle_threshold"].get<double>(), 0.6);
   EXPECT_DOUBLE_EQ(a.j["flange_clearance_target"].get<double>(), 0.008);
+  // Where the section gives the key, the flag would change nothing: refused (issue 16), not silently ignored.
   a = geometry_case("cli_geometry_case_threshold2", kCone + "flange_angle_threshold = 0.7\n",
-                    "--flange-angle-threshold 0.6 --gauge 1.5");
+                    "--flange-angle-threshold 0.6");
+  EXPECT_EQ(a.r.code, 2);
+  EXPECT_NE(a.r.err.find("--flange-angle-threshold 0.6: the case file sets geometry.flange_angle_threshold"),
+            std::string::npos) << a.r.err;
+  a = geometry_case("cli_geometry_case_gauge", kCone + "flange_angle_threshold = 0.7\n", "--gauge 1.5");
   ASSERT_EQ(a.r.code, 0) << a.r.err;
   EXPECT_DOUBLE_EQ(a.j["flange_angle_threshold"].get<double>(), 0.7);
-  EXPECT_DOUBLE_EQ(a.j["gauge"].get<double>(), 1.4351);  // a key with a default: the case file's
+  EXPECT_DOUBLE_EQ(a.j["gauge"].get<double>(), 1.4351);  // a flag with a default: the case file's (docs/cli.md)
   a = geometry_case("cli_geometry_case_mixed", kCone + "flange_clearance = 0.008\n", "--flange-back-spacing 1.36");
   EXPECT_EQ(a.r.code, 2);
   EXPECT_NE(a.r.err.find("give either --flange-clearance or --flange-back-spacing, not both"), std::string::npos)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <string>
 
 #include "test_util.hpp"
@@ -34,7 +35,8 @@ TEST(SeriesSink, WritesTheCsvAndTheSameRowsAsNpy) {
   EXPECT_EQ(dict.back(), '\n');
   EXPECT_NE(dict.find("{'descr': [('t [s]', '<f8'), ('y [m]', '<f8'), ('it\\'s [-]', '<f8'), ('n [-]', '<f8'), ]"),
             std::string::npos) << dict;
-  EXPECT_NE(dict.find("'fortran_order': False, 'shape': (3,), }"), std::string::npos) << dict;
+  // (the count padded to 20 characters: a streamed file's header is rewritten in place at the end)
+  EXPECT_NE(dict.find("'fortran_order': False, 'shape': (3                   ,), }"), std::string::npos) << dict;
   ASSERT_EQ(f.size(), 10u + len + 3 * 4 * sizeof(double));
   double v[12];
   std::memcpy(v, f.data() + 10 + len, sizeof v);
@@ -43,6 +45,35 @@ TEST(SeriesSink, WritesTheCsvAndTheSameRowsAsNpy) {
   EXPECT_TRUE(std::isnan(v[6]));
   EXPECT_EQ(v[11], 2.0);
   EXPECT_TRUE(SeriesSink(false).npy().empty());
+}
+
+// Streamed to files (a long run, issue 16), the sink writes the same bytes as it holds in memory, across its
+// spills of about 1 MB, and holds no more than that.
+TEST(SeriesSink, StreamedFilesHoldTheSameBytesAsTheSinkInMemory) {
+  const auto dir = test::temp_dir("series_stream");
+  SeriesSink held(true), streamed(true);
+  core::AtomicFile csv(dir / "t.csv"), npy(dir / "t.npy");
+  streamed.stream_to(&csv, &npy);
+  for (SeriesSink* s : {&held, &streamed}) {
+    s->header("t [s],y [m],n [-]\n");
+    for (int i = 0; i < 100000; ++i) {  // 2.2 MB of CSV, 2.4 MB of doubles: several spills
+      s->number(1e-3 * i, 9);
+      s->number(std::sin(1e-3 * i) / 3, 10);
+      s->integer(i % 7);
+      s->end_row();
+    }
+    s->finish();
+  }
+  EXPECT_LT(streamed.csv().size(), 1u << 20);
+  csv.commit();
+  npy.commit();
+  auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(slurp(dir / "t.csv"), held.csv());
+  EXPECT_EQ(slurp(dir / "t.npy"), held.npy());
+  EXPECT_GT(held.csv().size(), 2u << 20);
 }
 
 #ifdef WHEELSET_CLI

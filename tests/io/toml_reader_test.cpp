@@ -91,5 +91,16 @@ TEST(TomlReader, OverridesSetAnyKeyAndAreNamedInErrors) {
   EXPECT_THROW(apply_override(t, "simulation.speed.x=1"), InputError);
 }
 
+// Issue 16: a newline smuggled a second assignment, silently dropped; a bare word with a control character escaped
+// as toml++'s own exception (the tool's "internal error"; found by fuzz_case, kept in fuzz/regressions/case).
+TEST(TomlReader, AnOverrideIsOneValueOnOneLine) {
+  toml::table t = toml::parse("[simulation]\nspeed = 20.0\n");
+  std::string m = message_of([&] { apply_override(t, "simulation.speed=30\nsimulation.end_time=9"); });
+  EXPECT_NE(m.find("--set 'simulation.speed': the value must be on one line"), std::string::npos) << m;
+  m = message_of([&] { apply_override(t, std::string("case.title=a\x01b")); });
+  EXPECT_NE(m.find("is neither a TOML value nor a bare word"), std::string::npos) << m;
+  EXPECT_DOUBLE_EQ(Section(t, "", "case.toml").table("simulation")->number("speed", "m/s"), 20.0);
+}
+
 }  // namespace
 }  // namespace wheelset::io

@@ -309,6 +309,14 @@ SteadyState solve(const WheelsetModel& base, const SteadyInput& in, bool with_ra
 
 }  // namespace
 
-SteadyState steady_state(const WheelsetModel& base, const SteadyInput& in) { return solve(base, in, true); }
+SteadyState steady_state(const WheelsetModel& base, const SteadyInput& in) {
+  if (in.contact == ContactMode::single) {  // (two-point: y is the jump, or within it on flexible rails)
+    const dynamics::GeometryLimits lim = base.geometry().limits();
+    if (!(in.y < lim.climb_left && in.y > lim.climb_right))
+      throw InputError(fmt::format("y = {} m is beyond the contact geometry: a wheel is on its flange crown outside "
+                                   "({:.6g}, {:.6g}) m", in.y, lim.climb_right, lim.climb_left));
+  }
+  return solve(base, in, true);
+}
 
 }  // namespace wheelset::analysis

@@ -120,6 +120,7 @@ Curvatures curvatures_from_radii(double wheel_rolling_radius, double wheel_trans
 
 HertzPatch hertz(double N, double A, double B, const Elastic& elastic) {
   require_non_negative(N, "normal load", "N");
+  if (N > 1e7) throw InputError(fmt::format("normal load must be at most 1e7 N (10 MN), got {} N", N));
   require_finite(A, "gap coefficient A", "1/m");
   require_finite(B, "gap coefficient B", "1/m");
   if (!(A + B > 0.0) || A <= 0.0 || B <= 0.0)

@@ -10,7 +10,6 @@
 namespace wheelset::geometry {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double lerp(double a, double b, double w) { return a + (b - a) * w; }
 

@@ -18,7 +18,8 @@ solve::SimulationOptions simulation_at(const Case& c, double speed, double dista
 }
 
 analysis::LimitCycleResult limit_cycle_run(const Case& c, double speed, double y0, double distance) {
-  require_positive(speed, "speed", "m/s");
+  if (!(speed >= 0.01 && speed <= 200.0))  // the case file's range for simulation.speed (docs/cases.md)
+    throw InputError(fmt::format("speed must be in [0.01, 200] m/s for a time simulation, got {} m/s", speed));
   require_non_negative(distance, "distance", "m");
   dynamics::ModelConfig cfg = c.model;
   cfg.speed = speed;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 
 #include "wheelset/core/error.hpp"
@@ -22,6 +23,9 @@ std::string lower(std::string s) {
 }
 
 std::vector<std::string> read_lines(const std::filesystem::path& path, const char* what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))  // (an ifstream opens a directory and reads nothing)
+    throw InputError(fmt::format("{} '{}' is a directory, not a file", what, path.string()));
   std::ifstream in(path);
   if (!in) throw IoError(fmt::format("cannot open {} '{}'", what, path.string()));
   std::vector<std::string> lines;

@@ -18,7 +18,7 @@ namespace wheelset::io {
 namespace {
 
 void read_wheelset(Section& s, dynamics::Inertia& in) {
-  in.mass = s.positive("mass", "kg", in.mass);
+  in.mass = s.in_range("mass", "kg", 1.0, 1e5, in.mass);
   in.yaw_inertia = s.positive("yaw_inertia", "kg m^2", in.yaw_inertia);
   in.roll_inertia = s.positive("roll_inertia", "kg m^2", in.yaw_inertia);  // axisymmetric by default
   in.spin_inertia = s.positive("spin_inertia", "kg m^2", in.spin_inertia);
@@ -27,8 +27,8 @@ void read_wheelset(Section& s, dynamics::Inertia& in) {
 
 void read_contact(Section& s, dynamics::ContactModel& c) {
   c.law = s.choice("law", contact::creep_law_names(), c.law);
-  c.mu_tread = s.non_negative("mu_tread", "-", c.mu_tread);
-  c.mu_flange = s.non_negative("mu_flange", "-", c.mu_tread);
+  c.mu_tread = s.in_range("mu_tread", "-", 0.0, 2.0, c.mu_tread);
+  c.mu_flange = s.in_range("mu_flange", "-", 0.0, 2.0, c.mu_tread);
   const double G = s.positive("shear_modulus", "Pa", c.elastic.G);
   const double nu = s.in_range("poisson_ratio", "-", 0.01, 0.49, c.elastic.nu);
   c.elastic = contact::Elastic::from_G_nu(G, nu);
@@ -47,7 +47,7 @@ void read_contact(Section& s, dynamics::ContactModel& c) {
     c.restitution = s.in_range("restitution", "-", 0.0, 1.0, c.restitution);
   }
   c.spin_moment = s.boolean("spin_moment", c.spin_moment);
-  c.normal_tolerance = s.positive("normal_tolerance", "-", c.normal_tolerance);
+  c.normal_tolerance = s.in_range("normal_tolerance", "-", 1e-15, 1e-3, c.normal_tolerance);
   c.max_iterations = static_cast<int>(s.integer_in("max_iterations", 1, 10000, c.max_iterations));
   s.finish();
 }
@@ -85,7 +85,7 @@ void read_rails(Section& s, dynamics::Rails& r) {
   r.flexible = s.boolean("flexible", false);
   if (r.flexible) {
     r.mass = s.positive("mass", "kg");
-    r.stiffness = s.positive("stiffness", "N/m");
+    r.stiffness = s.in_range("stiffness", "N/m", 1e4, 1e11);
     r.damping = s.non_negative("damping", "N s/m", 0.0);
   }
   s.finish();
@@ -158,7 +158,7 @@ std::vector<double> state_tolerances(const dynamics::ModelConfig& m, double atol
 }
 
 void read_simulation(Section& s, dynamics::ModelConfig& model, solve::SimulationOptions& o) {
-  model.speed = s.positive("speed", "m/s");
+  model.speed = s.in_range("speed", "m/s", 0.01, 200.0);
   o.end_time = s.positive("end_time", "s");
   o.output_interval = s.positive("output_interval", "s", 0.002);
   // Every sample is kept for the criteria and written: the cap keeps a run within memory (docs/cases.md).

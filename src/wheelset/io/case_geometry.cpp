@@ -115,8 +115,8 @@ GeometryDescription read_geometry_description(Section& s, const ProfileLookup& l
   in.rail[1] = rail_profile(s, s.has("rail_right") ? "rail_right" : "rail", d.rail_names[1], lookup);
   // The North American defaults: the section's default profiles are the paper's AAR wheel on AREMA rail.
   const geometry::SetupDefaults& na = geometry::north_american;
-  const double r0 = s.positive("r0", "m", na.r0);
-  in.r0 = {s.positive("r0_left", "m", r0), s.positive("r0_right", "m", r0)};
+  const double r0 = s.in_range("r0", "m", 0.1, 1.0, na.r0);
+  in.r0 = {s.in_range("r0_left", "m", 0.1, 1.0, r0), s.in_range("r0_right", "m", 0.1, 1.0, r0)};
   in.placement.gauge = s.positive("gauge", "m", na.gauge);
   in.placement.gauge_depth = s.positive("gauge_depth", "m", na.gauge_depth);
   // Rails drawn already inclined (uic60-1in40, en15302-a) are not inclined again unless the key says so.
@@ -133,7 +133,7 @@ GeometryDescription read_geometry_description(Section& s, const ProfileLookup& l
   if (by_clearance && s.has("flange_back_spacing"))
     s.fail("flange_clearance", "give either flange_clearance or flange_back_spacing, not both");
   if (by_clearance)
-    d.flange_clearance = s.positive("flange_clearance", "m");  // the solve starts from the SetupInput default
+    d.flange_clearance = s.in_range("flange_clearance", "m", 1e-4, 0.03);  // the solve starts from the SetupInput default
   else
     in.flange_back_spacing = s.positive("flange_back_spacing", "m", na.flange_back_spacing);
   return d;

@@ -271,6 +271,12 @@ std::vector<std::vector<TablePoint>> table_points(const Cells& cells, const std:
     last_branch = b;
     p.z = {need(r, "z", "m"), get(r, "z_y"), get(r, "z_yy")};
     p.phi = {need(r, "phi", "rad"), get(r, "phi_y"), get(r, "phi_yy")};
+    // A wheelset's centre rises by millimetres and rolls by milliradians: a table far beyond is not a table of a
+    // wheelset on its rails (e.g. a column in mm, or a corrupt file).
+    if (std::abs(p.y) > 0.1 || std::abs(p.z.f) > 0.1 || std::abs(p.phi.f) > 0.5)
+      throw InputError(fmt::format("{}:{}: y = {} m, z = {} m, phi = {} rad: beyond a wheelset on its rails (|y|, |z| "
+                                   "<= 0.1 m, |phi| <= 0.5 rad; the table is in SI units)",
+                                   where, r.line, format_value(p.y), format_value(p.z.f), format_value(p.phi.f)));
     p.z_psipsi = get(r, "z_psipsi");
     p.phi_psipsi = get(r, "phi_psipsi");
     for (int i = 0; i < 2; ++i) {
@@ -284,6 +290,10 @@ std::vector<std::vector<TablePoint>> table_points(const Cells& cells, const std:
       c.a = need(r, "a" + s, "m");
       if (!(c.r > 0) || !(c.a > 0))
         throw InputError(fmt::format("{}:{}: r{} and a{} must be > 0 m", where, r.line, s, s));
+      if (c.r > 2.0 || c.a > 2.0 || std::abs(c.delta) > 1.6)
+        throw InputError(fmt::format("{}:{}: r{} = {} m, a{} = {} m, delta{} = {} rad: beyond a wheel on its rail (r, a "
+                                     "<= 2 m, |delta| <= 1.6 rad; SI units)", where, r.line, s, format_value(c.r), s,
+                                     format_value(c.a), s, format_value(c.delta)));
       const double zone = get(r, "zone" + s);
       c.zone = std::isfinite(zone) && zone != 0 ? Zone::flange : Zone::tread;
       c.r_psipsi = get(r, "r_psipsi" + s);
@@ -300,6 +310,10 @@ std::vector<std::vector<TablePoint>> table_points(const Cells& cells, const std:
     }
     branches.back().push_back(p);
   }
+  const double y0 = branches.front().front().y, y1 = branches.back().back().y;
+  if (!(y0 <= 0 && y1 >= 0))
+    throw InputError(fmt::format("{}: the contact table covers y from {} to {} m only: it must contain the centred "
+                                 "wheelset, y = 0", where, format_value(y0), format_value(y1)));
   return branches;
 }
 

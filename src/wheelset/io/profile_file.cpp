@@ -278,6 +278,9 @@ Profile read_profile(const std::filesystem::path& path, const ProfileReadOptions
     file_kind = header_number(f, "type", path) == 1 ? ProfileKind::wheel : ProfileKind::rail;
   if (!file_kind && (ext == ".prw" || ext == ".whl")) file_kind = ProfileKind::wheel;
   if (!file_kind && (ext == ".prr" || ext == ".ban")) file_kind = ProfileKind::rail;
+  if (kind && file_kind && *kind != *file_kind)
+    throw InputError(fmt::format("{}: the file is a {} profile, given as a {}", where, to_string(*file_kind),
+                                 to_string(*kind)));
   if (!kind) kind = file_kind;
   if (!kind)
     throw InputError(fmt::format("{}: is it a wheel or a rail profile? give kind (header '#@ kind = wheel') or the "

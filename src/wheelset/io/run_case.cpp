@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "wheelset/core/error.hpp"
 #include "wheelset/geometry/contact_search.hpp"
 #include "wheelset/io/run_output.hpp"
 
@@ -53,10 +54,19 @@ void assess(RunRecord& rec, const ForceRecorder& forces, bool series) {
   if (series) rec.criteria_series = criteria_csv(f, cs);
 }
 
-RunRecord run_elastic(const Case& c, bool series, bool npy) {
+/// The sink's time series into the record, or (streamed) the files completed.
+void take_series(RunRecord& rec, SeriesSink& out, const SeriesFiles* stream) {
+  out.finish();
+  if (stream) return;
+  rec.timeseries_npy = out.npy();
+  rec.timeseries = out.take_csv();
+}
+
+RunRecord run_elastic(const Case& c, bool series, bool npy, const SeriesFiles* stream) {
   const dynamics::ElasticModel model(c.model, c.profiles, c.track);
   RunRecord rec;
   SeriesSink out(npy);
+  if (stream) out.stream_to(stream->csv, stream->npy);
   if (series) {
     out.header(elastic_timeseries_header(model));
     out.reserve(c.simulation.end_time / c.simulation.output_interval + 16, 320);
@@ -77,18 +87,19 @@ RunRecord run_elastic(const Case& c, bool series, bool npy) {
       c.file.string(), solve::termination_name(r.termination), r.t_end, r.message, r.max_abs_y, r.max_LV[0],
       r.max_LV[1], r.max_penetration * 1e3, r.max_height[0] * 1e3, r.max_height[1] * 1e3, r.counts.steps, wall);
   assess(rec, forces, series);
-  rec.timeseries_npy = out.npy();
-  rec.timeseries = out.take_csv();
+  take_series(rec, out, stream);
   return rec;
 }
 
 }  // namespace
 
-RunRecord run_case(const Case& c, bool series, bool npy) {
-  if (c.model.contact.normal == "elastic") return run_elastic(c, series, npy);
+RunRecord run_case(const Case& c, bool series, bool npy, const SeriesFiles* stream) {
+  WHEELSET_ASSERT(!stream || series);
+  if (c.model.contact.normal == "elastic") return run_elastic(c, series, npy, stream);
   const dynamics::WheelsetModel model(c.model, c.geometry, c.track);
   RunRecord rec;
   SeriesSink out(npy);
+  if (stream) out.stream_to(stream->csv, stream->npy);
   if (series) {
     out.header(timeseries_header(model));
     out.reserve(c.simulation.end_time / c.simulation.output_interval + 16, 400);
@@ -107,8 +118,7 @@ RunRecord run_case(const Case& c, bool series, bool npy) {
                          c.file.string(), solve::termination_name(r.termination), r.t_end, r.message, r.max_abs_y,
                          r.max_LV[0], r.max_LV[1], r.counts.steps, wall);
   assess(rec, forces, series);
-  rec.timeseries_npy = out.npy();
-  rec.timeseries = out.take_csv();
+  take_series(rec, out, stream);
   return rec;
 }
 

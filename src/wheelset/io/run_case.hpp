@@ -8,6 +8,7 @@
 
 #include "wheelset/analysis/criteria.hpp"
 #include "wheelset/dynamics/elastic_model.hpp"
+#include "wheelset/core/atomic_file.hpp"
 #include "wheelset/io/case_file.hpp"
 
 namespace wheelset::io {
@@ -21,10 +22,17 @@ struct RunRecord {
   std::string line;                ///< the run in one line
 };
 
+/// Where a run streams its time series as it goes (the .npy file only with `npy`), instead of holding it.
+struct SeriesFiles {
+  core::AtomicFile* csv = nullptr;
+  core::AtomicFile* npy = nullptr;
+};
+
 /// Runs the case. `series`: also build the time series and the criteria's signals (a sweep keeps only the
-/// summary); `npy`: the time series as a .npy file as well. Throws InputError for a case that cannot run (an
-/// initial state off the table, ...).
-RunRecord run_case(const Case& c, bool series, bool npy = false);
+/// summary); `npy`: the time series as a .npy file as well; `stream`: write the time series to these files as the
+/// run goes (RunRecord::timeseries and timeseries_npy stay empty; the caller commits the files). Throws InputError
+/// for a case that cannot run (an initial state off the table, ...).
+RunRecord run_case(const Case& c, bool series, bool npy = false, const SeriesFiles* stream = nullptr);
 
 /// The wheel forces of output samples at the case's output interval (samples off that grid, such as the last one
 /// at the termination time, are skipped), for the criteria.

@@ -16,6 +16,11 @@ namespace wheelset::io {
 
 static_assert(std::endian::native == std::endian::little, "the .npy data are written as '<f8'");
 
+void SeriesSink::stream_to(core::AtomicFile* csv, core::AtomicFile* npy) {
+  csv_file_ = csv;
+  npy_file_ = binary_ ? npy : nullptr;
+}
+
 void SeriesSink::header(const std::string& line) {
   csv_ += line;
   columns_.clear();
@@ -28,9 +33,29 @@ void SeriesSink::header(const std::string& line) {
       name += c;
     }
   }
+  if (npy_file_) npy_file_->write(npy_header(0));  // rewritten by finish()
+}
+
+void SeriesSink::spill(bool all) {
+  constexpr std::size_t kHeld = 1 << 20;  // bytes
+  if (csv_file_ && (all || csv_.size() > kHeld)) {
+    csv_file_->write(csv_);
+    csv_.clear();
+  }
+  if (npy_file_ && (all || values_.size() * sizeof(double) > kHeld)) {
+    npy_file_->write({reinterpret_cast<const char*>(values_.data()), values_.size() * sizeof(double)});
+    values_written_ += values_.size();
+    values_.clear();
+  }
+}
+
+void SeriesSink::finish() {
+  spill(true);
+  if (npy_file_) npy_file_->write_at(0, npy_header(rows_));
 }
 
 void SeriesSink::reserve(double rows, std::size_t row_bytes) {
+  if (csv_file_) return;  // streaming: at most the spill size is held
   csv_.reserve(csv_.size() + static_cast<std::size_t>(std::min(rows * static_cast<double>(row_bytes), 64e6)));
   if (binary_)
     values_.reserve(static_cast<std::size_t>(std::min(rows * static_cast<double>(columns_.size()), 8e6)));
@@ -64,11 +89,19 @@ void SeriesSink::end_row() {
   csv_ += '\n';
   row_started_ = false;
   ++rows_;
-  WHEELSET_ASSERT(!binary_ || values_.size() == rows_ * columns_.size());
+  WHEELSET_ASSERT(!binary_ || values_written_ + values_.size() == rows_ * columns_.size());
+  spill(false);
 }
 
 std::string SeriesSink::npy() const {
   if (!binary_) return {};
+  WHEELSET_ASSERT(!npy_file_);
+  std::string out = npy_header(rows_);
+  out.append(reinterpret_cast<const char*>(values_.data()), values_.size() * sizeof(double));
+  return out;
+}
+
+std::string SeriesSink::npy_header(std::size_t rows) const {
   // NPY format 1.0 (2.0 past a 64 KiB header): magic, version, header length, a Python dict literal padded with
   // spaces to a multiple of 64 bytes with its newline, then the rows.
   std::string dict = "{'descr': [";
@@ -77,7 +110,7 @@ std::string SeriesSink::npy() const {
     for (char ch : c) quoted += ch == '\'' || ch == '\\' ? std::string("\\") + ch : std::string(1, ch);
     dict += fmt::format("('{}', '<f8'), ", quoted);
   }
-  dict += fmt::format("], 'fortran_order': False, 'shape': ({},), }}", rows_);
+  dict += fmt::format("], 'fortran_order': False, 'shape': ({:<20},), }}", rows);
   const bool v2 = dict.size() + 12 > 65535;
   const std::size_t prefix = v2 ? 12 : 10;
   dict.append(63 - (prefix + dict.size()) % 64, ' ');
@@ -88,7 +121,6 @@ std::string SeriesSink::npy() const {
   const auto len = static_cast<std::uint32_t>(dict.size());
   out.append(reinterpret_cast<const char*>(&len), v2 ? 4 : 2);
   out += dict;
-  out.append(reinterpret_cast<const char*>(values_.data()), values_.size() * sizeof(double));
   return out;
 }
 

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "wheelset/core/atomic_file.hpp"
+
 namespace wheelset::io {
 
 class SeriesSink {
@@ -16,6 +18,12 @@ class SeriesSink {
   /// `binary`: keep the rows as doubles as well (for npy()).
   explicit SeriesSink(bool binary = false) : binary_(binary) {}
 
+  /// Streams the rows to `csv` (and to `npy` when binary) as they come, holding at most about 1 MB, so that a long
+  /// run's time series never sits whole in memory; the files are complete after finish(). Before header(). Without
+  /// it the rows stay in memory (csv(), npy()).
+  void stream_to(core::AtomicFile* csv, core::AtomicFile* npy);
+  /// Streaming: writes what is held and the .npy header with the final row count (the files can be committed).
+  void finish();
   /// The CSV header line, comma-separated, with its newline: the columns.
   void header(const std::string& line);
   /// Room for about `rows` rows of `row_bytes` CSV characters (at most 64 MB ahead).
@@ -34,7 +42,14 @@ class SeriesSink {
 
  private:
   void separate();
+  /// The .npy header for `rows` rows: the same length for every count (the count is padded), so that a streamed
+  /// file's header is rewritten in place at the end.
+  std::string npy_header(std::size_t rows) const;
+  void spill(bool all);
   bool binary_;
+  core::AtomicFile* csv_file_ = nullptr;
+  core::AtomicFile* npy_file_ = nullptr;
+  std::size_t values_written_ = 0;  // doubles already streamed
   bool row_started_ = false;
   std::string csv_;
   std::vector<std::string> columns_;

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -46,12 +49,26 @@ void apply_override(toml::table& root, std::string_view assignment) {
   const std::string key(assignment.substr(0, eq));
   const std::string value(assignment.substr(eq + 1));
   const std::string source = fmt::format("--set {}", assignment);
+  // One TOML value, on one line: a newline could otherwise smuggle in a second assignment, silently dropped.
+  if (value.find_first_of("\n\r") != std::string::npos)
+    throw InputError(fmt::format("--set '{}': the value must be on one line (one --set per key)", key));
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value, source);
   } catch (const toml::parse_error&) {
-    // A bare word (e.g. --set contact.law=polach) is a string.
-    parsed = toml::parse("v = \"" + value + "\"", source);
+    // A number beyond the range of a double (1e400) is not a bare word: say what it is.
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (!value.empty() && end == value.c_str() + value.size() && errno == ERANGE && std::abs(v) > 1)
+      throw InputError(fmt::format("--set {}={}: the number is beyond the range of a double (about 1.8e308)", key,
+                                   value));
+    try {  // a bare word (e.g. --set contact.law=polach) is a string
+      parsed = toml::parse("v = \"" + value + "\"", source);
+    } catch (const toml::parse_error& e) {
+      throw InputError(fmt::format("--set {}: '{}' is neither a TOML value nor a bare word ({})", key, value,
+                                   e.description()));
+    }
   }
   toml::table* t = &root;
   std::string_view rest = key;
