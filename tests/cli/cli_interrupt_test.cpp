@@ -1,7 +1,8 @@
-// SIGINT and SIGTERM stop the runs at their next step; what was computed is written as after any other end, with
-// the termination "interrupted", and the tool exits 128 + the signal (issue 16). A run's folder never holds one
-// run's time series beside another run's summary.
+// Long runs (issue 16): SIGINT and SIGTERM stop the runs at their next step; what was computed is written as after
+// any other end, with the termination "interrupted", and the tool exits 128 + the signal. A run's folder never holds
+// one run's time series beside another run's summary. On a terminal, a run shows its progress.
 #include <fcntl.h>
+#include <stdlib.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -101,6 +102,36 @@ TEST(CliInterrupt, SigtermStopsASweepWhosePointsStayToRunOnResume) {
   s = read_json(dir / "sweep" / "summary.json");
   EXPECT_EQ(s["present"], 6);
   EXPECT_FALSE(s.contains("interrupted"));
+}
+
+TEST(CliInterrupt, OnATerminalARunShowsItsProgress) {
+  const auto dir = test::temp_dir("progress");
+  const int master = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(grantpt(master), 0);
+  ASSERT_EQ(unlockpt(master), 0);
+  const std::string terminal = ptsname(master);
+  std::string out = (dir / "out").string(), c = kCase;
+  std::string end = "simulation.end_time=20.0", set = "--set", run = "run", o = "--out";
+  char* argv[] = {const_cast<char*>(WHEELSET_CLI), run.data(), c.data(), o.data(), out.data(), set.data(), end.data(),
+                  nullptr};
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 2, terminal.c_str(), O_WRONLY, 0);  // standard error on the terminal
+  posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, WHEELSET_CLI, &files, nullptr, argv, environ), 0);
+  posix_spawn_file_actions_destroy(&files);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  std::string shown;
+  char buf[4096];
+  fcntl(master, F_SETFL, O_NONBLOCK);
+  for (ssize_t n; (n = read(master, buf, sizeof buf)) > 0;) shown.append(buf, static_cast<std::size_t>(n));
+  close(master);
+  EXPECT_NE(shown.find("run: t = 0.000 of 20 s (0 %)"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("\r\033[K"), std::string::npos) << shown;  // and it gives way to the result
 }
 
 TEST(CliInterrupt, APreviousRunsResultSetIsRemovedBeforeARunStarts) {

@@ -62,7 +62,8 @@ void take_series(RunRecord& rec, SeriesSink& out, const SeriesFiles* stream) {
   rec.timeseries = out.take_csv();
 }
 
-RunRecord run_elastic(const Case& c, bool series, bool npy, const SeriesFiles* stream) {
+RunRecord run_elastic(const Case& c, bool series, bool npy, const SeriesFiles* stream,
+                      const std::function<void(double)>& progress) {
   const dynamics::ElasticModel model(c.model, c.profiles, c.track);
   RunRecord rec;
   SeriesSink out(npy);
@@ -77,6 +78,7 @@ RunRecord run_elastic(const Case& c, bool series, bool npy, const SeriesFiles* s
   const solve::ElasticResult r = solve::simulate_elastic(model, x0, c.simulation, [&](const solve::ElasticSample& s) {
     if (series) append_elastic_timeseries_row(out, s);
     forces.add(s.t, s.e);
+    if (progress) progress(s.t);
   });
   const double wall = seconds_since(t0);
   rec.summary = elastic_summary_json(model, r, wall);
@@ -93,9 +95,10 @@ RunRecord run_elastic(const Case& c, bool series, bool npy, const SeriesFiles* s
 
 }  // namespace
 
-RunRecord run_case(const Case& c, bool series, bool npy, const SeriesFiles* stream) {
+RunRecord run_case(const Case& c, bool series, bool npy, const SeriesFiles* stream,
+                   const std::function<void(double)>& progress) {
   WHEELSET_ASSERT(!stream || series);
-  if (c.model.contact.normal == "elastic") return run_elastic(c, series, npy, stream);
+  if (c.model.contact.normal == "elastic") return run_elastic(c, series, npy, stream, progress);
   const dynamics::WheelsetModel model(c.model, c.geometry, c.track);
   RunRecord rec;
   SeriesSink out(npy);
@@ -109,6 +112,7 @@ RunRecord run_case(const Case& c, bool series, bool npy, const SeriesFiles* stre
   const solve::SimulationResult r = solve::simulate(model, c.initial, c.simulation, [&](const solve::Sample& s) {
     if (series) append_timeseries_row(out, model, s);
     forces.add(s.t, s.e);
+    if (progress) progress(s.t);
   });
   const double wall = seconds_since(t0);
   rec.summary = summary_json(model, r, wall);

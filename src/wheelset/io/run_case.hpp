@@ -2,6 +2,7 @@
 // One run of a case on its contact model (rigid or elastic), with its running-safety assessment: what
 // `wheelset run` writes and what each point of `wheelset sweep` records (docs/outputs.md, docs/criteria.md).
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -30,9 +31,11 @@ struct SeriesFiles {
 
 /// Runs the case. `series`: also build the time series and the criteria's signals (a sweep keeps only the
 /// summary); `npy`: the time series as a .npy file as well; `stream`: write the time series to these files as the
-/// run goes (RunRecord::timeseries and timeseries_npy stay empty; the caller commits the files). Throws InputError
-/// for a case that cannot run (an initial state off the table, ...).
-RunRecord run_case(const Case& c, bool series, bool npy = false, const SeriesFiles* stream = nullptr);
+/// run goes (RunRecord::timeseries and timeseries_npy stay empty; the caller commits the files); `progress`: called
+/// with the time of every output sample [s] (a progress line). Throws InputError for a case that cannot run (an
+/// initial state off the table, ...).
+RunRecord run_case(const Case& c, bool series, bool npy = false, const SeriesFiles* stream = nullptr,
+                   const std::function<void(double t)>& progress = {});
 
 /// The wheel forces of output samples at the case's output interval (samples off that grid, such as the last one
 /// at the termination time, are skipped), for the criteria.
