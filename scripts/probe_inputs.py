@@ -215,7 +215,8 @@ def main(argv=None):
     if a.table:
         print("| # | malformed input | exit | message (first line) |\n|---|---|---|---|")
         for k, (name, got, first, _) in enumerate(results, 1):
-            msg = first.replace("|", "\\|").replace(tmp, "TMP")
+            msg = first.replace("|", "\\|").replace(tmp, "TMP").replace(ROOT, "ROOT")
+            msg = "".join(ch if ch >= " " else f"\\x{ord(ch):02x}" for ch in msg)  # (a control character shown)
             print(f"| {k} | {name} | {got} | {msg[:160]} |")
     for name, got, first, problems in failed:
         print(f"probe_inputs: {name}: {'; '.join(problems)} ({first})", file=sys.stderr)
