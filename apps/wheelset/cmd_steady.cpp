@@ -10,6 +10,7 @@
 #include "wheelset/analysis/steady_state.hpp"
 #include "wheelset/core/error.hpp"
 #include "wheelset/core/atomic_file.hpp"
+#include "wheelset/core/interrupt.hpp"
 #include "wheelset/io/analyses.hpp"
 #include "wheelset/io/case_file.hpp"
 
@@ -95,6 +96,7 @@ void run(const SteadyOptions& o) {
     const dynamics::WheelsetModel m(c.model, c.geometry, t);
     for (std::size_t i = 0; i < outer; ++i)
       for (double yaw : yaws) {
+        if (core::stop_signal()) break;  // interrupted: the points so far are written, marked below
         const double y = two ? 0.0 : ys[i], Q = two ? forces[i] : 0.0;  // (rigid two-point: y is the jump)
         const analysis::SteadyState s = analysis::steady_state(m, {y, yaw, R > 0 ? 10.0 : o.station, mode, Q});
         failed += s.converged ? 0 : 1;
@@ -106,6 +108,7 @@ void run(const SteadyOptions& o) {
                            s.e.contact[1].geometry.flange ? 1 : 0);
       }
   }
+  if (core::stop_signal()) csv += fmt::format("# {}: the grid is incomplete\n", core::stop_message());
   core::write_file_atomic(o.out, csv);
   const std::size_t n = radii.size() * outer * yaws.size();
   if (o.json) fmt::print("{}\n", nlohmann::json{{"file", o.out}, {"points", n}, {"not_converged", failed}}.dump());

@@ -104,6 +104,18 @@ TEST(CliInterrupt, SigtermStopsASweepWhosePointsStayToRunOnResume) {
   EXPECT_FALSE(s.contains("interrupted"));
 }
 
+TEST(CliInterrupt, SigintStopsALinearAnalysisOverManySpeeds) {
+  const auto dir = test::temp_dir("interrupt_stability");
+  // 10^6 speeds: minutes of eigenvalue problems; the signal after 1.5 s.
+  EXPECT_EQ(run_and_signal({"stability", kCase, "--speeds", "0.2:40:1000000", "--out", (dir / "out").string()}, SIGINT,
+                           std::chrono::milliseconds(1500), dir / "log"),
+            130);
+  const nlohmann::json j = read_json(dir / "out" / "stability.json");
+  EXPECT_EQ(j["interrupted"], "interrupted by SIGINT");
+  EXPECT_TRUE(j["critical_speed"].is_null());
+  EXPECT_LT(j["hunting"].size(), 1000000u);
+}
+
 TEST(CliInterrupt, OnATerminalARunShowsItsProgress) {
   const auto dir = test::temp_dir("progress");
   const int master = posix_openpt(O_RDWR | O_NOCTTY);

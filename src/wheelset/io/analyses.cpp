@@ -6,6 +6,7 @@
 
 #include "wheelset/analysis/stability.hpp"
 #include "wheelset/core/error.hpp"
+#include "wheelset/core/interrupt.hpp"
 #include "wheelset/dynamics/elastic_model.hpp"
 #include "wheelset/io/run_output.hpp"
 
@@ -67,6 +68,7 @@ StabilityReport stability_report(const Case& c, const std::vector<double>& speed
   out.csv += "speed [m/s],mode [-],real [1/s],imag [1/s],frequency [Hz],damping_ratio [-],hunting [-]\n";
   nlohmann::json hunting = nlohmann::json::array(), failed = nlohmann::json::array();
   for (double v : speeds) {
+    if (core::stop_signal()) break;  // interrupted: the speeds so far, and "interrupted" in the JSON
     const analysis::StabilityPoint p = analysis::stability_at(model, v);
     if (!p.ok) {  // that speed's outcome; the other speeds are kept
       failed.push_back({{"speed", v}, {"message", p.message}});
@@ -83,7 +85,9 @@ StabilityReport stability_report(const Case& c, const std::vector<double>& speed
                          {"damping_ratio", p.hunting.damping_ratio}});
   }
   const analysis::CriticalSpeed cs =
-      analysis::critical_speed(model, speeds.front(), speeds.back(), static_cast<int>(speeds.size()), 1e-3);
+      core::stop_signal() ? analysis::CriticalSpeed{}  // (its scan would take as long again)
+                          : analysis::critical_speed(model, speeds.front(), speeds.back(),
+                                                     static_cast<int>(speeds.size()), 1e-3);
   out.json = {{"method", method_name},
               {"critical_speed", cs.found ? nlohmann::json(cs.speed) : nlohmann::json()},
               {"critical_frequency", cs.found ? nlohmann::json(cs.frequency) : nlohmann::json()},
@@ -91,6 +95,7 @@ StabilityReport stability_report(const Case& c, const std::vector<double>& speed
               {"search", solve::to_string(cs.summary.termination)},
               {"hunting", hunting},
               {"failed", failed}};
+  if (core::stop_signal()) out.json["interrupted"] = core::stop_message();
   return out;
 }
 
