@@ -102,21 +102,9 @@ py::tuple creep(const std::string& law_name, const std::vector<double>& xi, cons
   return py::make_tuple(Fx, Fy, Mz);
 }
 
-py::dict hertz(double load, double A, double B, double G, double nu) {
-  require_non_negative(load, "load", "N");
+std::string hertz(double load, double A, double B, double G, double nu) {
   const contact::Elastic el = contact::Elastic::from_G_nu(G, nu);
-  const contact::HertzPatch p = contact::hertz(load, require_finite(A, "A", "1/m"), require_finite(B, "B", "1/m"), el);
-  py::dict d;
-  d["a"] = p.a;
-  d["b"] = p.b;
-  d["p0"] = p.p0;
-  d["approach"] = p.approach;
-  d["A"] = A;
-  d["B"] = B;
-  d["m"] = p.m;
-  d["n"] = p.n;
-  d["E_star"] = el.contact_modulus();
-  return d;
+  return io::hertz_json(contact::hertz(load, A, B, el), A, B, el).dump();
 }
 
 }  // namespace

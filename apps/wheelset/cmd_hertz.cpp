@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "wheelset/contact/hertz.hpp"
 #include "wheelset/core/error.hpp"
+#include "wheelset/io/analyses.hpp"
 
 namespace wheelset::cli {
 namespace {
@@ -52,9 +53,7 @@ void run(const HertzOptions& o) {
 
   const HertzPatch p = hertz(o.load, k.A, k.B, el);
   if (o.json) {
-    nlohmann::json j{{"a", p.a}, {"b", p.b}, {"p0", p.p0}, {"approach", p.approach},
-                     {"A", k.A}, {"B", k.B}, {"m", p.m}, {"n", p.n}, {"E_star", el.contact_modulus()}};
-    fmt::print("{}\n", j.dump());
+    fmt::print("{}\n", io::hertz_json(p, k.A, k.B, el).dump());
   } else {
     fmt::print("A = {:.6g} 1/m, B = {:.6g} 1/m, E* = {:.6g} Pa\n", k.A, k.B, el.contact_modulus());
     fmt::print("a = {:.6g} m (rolling), b = {:.6g} m (lateral), p0 = {:.6g} Pa, approach = {:.6g} m\n",

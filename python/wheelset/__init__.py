@@ -219,4 +219,4 @@ def curvatures(wheel_radius: float, wheel_transverse_radius: float, rail_transve
 def hertz(load: float, A: float, B: float, G: float = 8.0e10, nu: float = 0.28) -> dict[str, float]:
     """The Hertz patch (``wheelset hertz --json``): semi-axes a (rolling), b (lateral) [m], maximum pressure p0 [Pa],
     approach [m] for normal load [N] and gap coefficients A, B [1/m]."""
-    return dict(_core.hertz(float(load), float(A), float(B), float(G), float(nu)))
+    return _json.loads(_core.hertz(float(load), float(A), float(B), float(G), float(nu)))

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "wheelset/contact/fastsim.hpp"
+#include "wheelset/contact/hertz.hpp"
 #include "wheelset/contact/kalker.hpp"
 #include "wheelset/contact/polach.hpp"
 #include "wheelset/core/error.hpp"
@@ -14,7 +15,7 @@ namespace wheelset::contact {
 void validate_input(const Creepage& s, const ContactInput& c) {
   // The laws' domain (docs/creep_laws.md): a creepage is a slip velocity over the rolling speed, |xi|, |eta| <= 1
   // (beyond, the wheel slides faster than it rolls: sliding, not creep); spin up to 1000 1/m (a flange contact at
-  // 70 degrees on a 0.3 m wheel has about 3 1/m); loads up to 10 MN (a wheel carries 0.05-0.2 MN).
+  // 70 degrees on a 0.3 m wheel has about 3 1/m); loads up to 10 MN (require_normal_load).
   auto within = [](double v, double bound, const char* what, const char* unit) {
     require_finite(v, what, unit);
     if (std::abs(v) > bound)
@@ -24,8 +25,7 @@ void validate_input(const Creepage& s, const ContactInput& c) {
   within(s.xi, 1.0, "longitudinal creepage xi", "");
   within(s.eta, 1.0, "lateral creepage eta", "");
   within(s.phi, 1e3, "spin creepage", " 1/m");
-  require_non_negative(c.N, "normal load", "N");
-  if (c.N > 1e7) throw InputError(fmt::format("normal load must be at most 1e7 N (10 MN), got {} N", c.N));
+  require_normal_load(c.N);
   require_positive(c.elastic.G, "shear modulus G", "Pa");
   require_open_interval(c.elastic.nu, 0.0, 0.5, "Poisson's ratio nu", "");
   require_positive(c.mu, "friction coefficient mu", "");

@@ -118,9 +118,14 @@ Curvatures curvatures_from_radii(double wheel_rolling_radius, double wheel_trans
   return {0.5 / wheel_rolling_radius, 0.5 * (1.0 / wheel_transverse_radius + 1.0 / rail_transverse_radius)};
 }
 
-HertzPatch hertz(double N, double A, double B, const Elastic& elastic) {
+double require_normal_load(double N) {
   require_non_negative(N, "normal load", "N");
   if (N > 1e7) throw InputError(fmt::format("normal load must be at most 1e7 N (10 MN), got {} N", N));
+  return N;
+}
+
+HertzPatch hertz(double N, double A, double B, const Elastic& elastic) {
+  require_normal_load(N);
   require_finite(A, "gap coefficient A", "1/m");
   require_finite(B, "gap coefficient B", "1/m");
   if (!(A + B > 0.0) || A <= 0.0 || B <= 0.0)

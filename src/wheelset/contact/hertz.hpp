@@ -45,6 +45,9 @@ Curvatures curvatures_from_radii(double wheel_rolling_radius, double wheel_trans
 /// or A or B < 0 (conformal contact, outside Hertz's theory) and InputError for N < 0 or non-finite inputs.
 HertzPatch hertz(double N, double A, double B, const Elastic& elastic);
 
+/// Throws InputError unless 0 <= N <= 1e7 N (10 MN; a wheel carries 0.05-0.2 MN): the domain of a contact's load.
+double require_normal_load(double N);
+
 /// Hertz coefficients for a given curvature ratio: ratio = max(A,B)/min(A,B) >= 1.
 /// Returns m (major), n (minor) and the modulus e of the ellipse, to round-off (K and E from the arithmetic-geometric
 /// mean; tests/contact/fast_coefficients_test.cpp checks Johnson's relations with std::comp_ellint_1/2).

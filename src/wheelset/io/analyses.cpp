@@ -19,8 +19,9 @@ solve::SimulationOptions simulation_at(const Case& c, double speed, double dista
 }
 
 analysis::LimitCycleResult limit_cycle_run(const Case& c, double speed, double y0, double distance) {
-  if (!(speed >= 0.01 && speed <= 200.0))  // the case file's range for simulation.speed (docs/cases.md)
-    throw InputError(fmt::format("speed must be in [0.01, 200] m/s for a time simulation, got {} m/s", speed));
+  if (!(speed >= kMinSpeed && speed <= kMaxSpeed))
+    throw InputError(fmt::format("speed must be in [{}, {}] m/s for a time simulation, got {} m/s", kMinSpeed,
+                                 kMaxSpeed, speed));
   require_non_negative(distance, "distance", "m");
   dynamics::ModelConfig cfg = c.model;
   cfg.speed = speed;
@@ -54,6 +55,11 @@ nlohmann::json steady_json(const analysis::SteadyState& s, bool flexible) {
       j["two_point_y_range"] = {finite_or_null(s.two_point_y_range[0]), finite_or_null(s.two_point_y_range[1])};
   }
   return j;
+}
+
+nlohmann::json hertz_json(const contact::HertzPatch& p, double A, double B, const contact::Elastic& elastic) {
+  return {{"a", p.a}, {"b", p.b}, {"p0", p.p0}, {"approach", p.approach}, {"A", A}, {"B", B},
+          {"m", p.m}, {"n", p.n}, {"E_star", elastic.contact_modulus()}};
 }
 
 StabilityReport stability_report(const Case& c, const std::vector<double>& speeds, const std::string& method_name,

@@ -8,6 +8,7 @@
 
 #include "wheelset/analysis/limit_cycle.hpp"
 #include "wheelset/analysis/steady_state.hpp"
+#include "wheelset/contact/hertz.hpp"
 #include "wheelset/io/case_file.hpp"
 
 namespace wheelset::io {
@@ -21,6 +22,9 @@ analysis::LimitCycleResult limit_cycle_run(const Case& c, double speed, double y
 
 /// A steady state as `wheelset steady --json` prints it (`flexible`: with the rails' deflections).
 nlohmann::json steady_json(const analysis::SteadyState& s, bool flexible);
+
+/// A Hertz patch as `wheelset hertz --json` prints it (SI values: a, b, p0, approach, A, B, m, n, E_star).
+nlohmann::json hertz_json(const contact::HertzPatch& p, double A, double B, const contact::Elastic& elastic);
 
 /// The linear analysis over speeds: eigenvalues.csv and stability.json of `wheelset stability`.
 struct StabilityReport {

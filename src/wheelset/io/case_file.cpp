@@ -158,7 +158,7 @@ std::vector<double> state_tolerances(const dynamics::ModelConfig& m, double atol
 }
 
 void read_simulation(Section& s, dynamics::ModelConfig& model, solve::SimulationOptions& o) {
-  model.speed = s.in_range("speed", "m/s", 0.01, 200.0);
+  model.speed = s.in_range("speed", "m/s", kMinSpeed, kMaxSpeed);
   o.end_time = s.positive("end_time", "s");
   o.output_interval = s.positive("output_interval", "s", 0.002);
   // Every sample is kept for the criteria and written: the cap keeps a run within memory (docs/cases.md).

@@ -18,6 +18,10 @@ namespace wheelset::io {
 
 /// A case file as read: every struct filled (the structs hold the defaults; the reader keeps none of its own), the
 /// geometry as a description (profiles read, no table built yet).
+/// The plausible range of simulation.speed [m/s] (docs/cases.md): below, a run would crawl without end; above, it is
+/// no railway. Time simulations at other speeds (limit-cycle tables) keep to it too.
+inline constexpr double kMinSpeed = 0.01, kMaxSpeed = 200.0;
+
 struct CaseDescription {
   std::filesystem::path file;           ///< the case file
   std::string title;                    ///< [case] title
