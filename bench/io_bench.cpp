@@ -1,9 +1,10 @@
-// Output and start-up benchmarks: a CSV number (fmt's precision formatting against std::to_chars, which the time
-// series uses: io/csv_number.hpp), and loading the paper's contact table from the cache on disk (io/table_cache.hpp)
+// Output and start-up benchmarks: a CSV number at 9 significant digits (fmt's and std::to_chars's precision
+// formatting against io::append_g, which the time series uses: io/csv_number.hpp), and loading the paper's contact table from the cache on disk (io/table_cache.hpp)
 // against building it.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
+#include <charconv>
 #include <filesystem>
 #include <string>
 
@@ -32,6 +33,21 @@ BENCHMARK(BM_CsvNumber_fmt);
 
 void BM_CsvNumber_to_chars(benchmark::State& st) {
   std::string out;
+  char buf[32];
+  for (auto _ : st) {
+    out.clear();
+    for (int i = 0; i < 1000; ++i) {
+      out += ',';
+      out.append(buf, std::to_chars(buf, buf + sizeof buf, value(i), std::chars_format::general, 9).ptr);
+    }
+    benchmark::DoNotOptimize(out);
+  }
+  st.SetItemsProcessed(1000 * st.iterations());
+}
+BENCHMARK(BM_CsvNumber_to_chars);
+
+void BM_CsvNumber_append_g(benchmark::State& st) {
+  std::string out;
   for (auto _ : st) {
     out.clear();
     for (int i = 0; i < 1000; ++i) {
@@ -42,7 +58,7 @@ void BM_CsvNumber_to_chars(benchmark::State& st) {
   }
   st.SetItemsProcessed(1000 * st.iterations());
 }
-BENCHMARK(BM_CsvNumber_to_chars);
+BENCHMARK(BM_CsvNumber_append_g);
 
 struct PaperTable {
   std::string key;

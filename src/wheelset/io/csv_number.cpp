@@ -1,0 +1,114 @@
+#include "wheelset/io/csv_number.hpp"
+
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "wheelset/core/error.hpp"
+
+namespace wheelset::io {
+namespace {
+
+void append_precise(std::string& out, double v, int digits) {
+  char buf[40];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
+  out.append(buf, r.ptr);
+}
+
+constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                               1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};  // all exact
+
+constexpr char kPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839404142434445464748495051525354"
+    "555657585960616263646566676869707172737475767778798081828384858687888990919293949596979899";
+
+}  // namespace
+
+// %.Ng prints the exact binary value a = |v| rounded to N significant digits: the integer n nearest to
+// t = a 10^s, s = N - 1 - X, with X the decimal exponent that puts n in [10^(N-1), 10^N) (after rounding). For
+// |s| <= 22, 10^s is an exact double, so w = a * 10^s (or a / 10^-s) is t rounded once: |w - t| <= ulp(w)/2
+// <= w 2^-53. Where w's fraction stands further than twice that from 1/2, t and w round to the same integer, which
+// is then %.Ng's digits. The rest (t near a halfway point, exact ties among them, which printf breaks to even; |s|
+// > 22; subnormal, huge or non-finite numbers) go to the precision formatter.
+void append_g(std::string& out, double v, int digits) {
+  WHEELSET_ASSERT(digits >= 1 && digits <= 15);
+  const double a = std::abs(v);
+  if (a == 0 && std::isfinite(v)) {
+    out.append(std::signbit(v) ? "-0" : "0");
+    return;
+  }
+  if (!(a >= 1e-290 && a <= 1e290)) return append_precise(out, v, digits);
+  // X from the binary exponent (within one of the truth), then corrected against w's range.
+  const int e2 = static_cast<int>((std::bit_cast<std::uint64_t>(a) >> 52) & 0x7ff) - 1023;
+  int x = (e2 * 78913) >> 18;  // floor(e2 log10 2), 78913 / 2^18 = 0.30103 (exact for |e2| < 2^10)
+  double w = 0;
+  for (int pass = 0;; ++pass) {
+    const int s = digits - 1 - x;
+    if (pass == 3 || s > 22 || s < -22) return append_precise(out, v, digits);
+    w = s >= 0 ? a * kPow10[s] : a / kPow10[-s];
+    if (w >= kPow10[digits]) ++x;
+    else if (w < kPow10[digits - 1]) --x;
+    else break;
+  }
+  auto n = static_cast<std::uint64_t>(w);  // floor (w < 2^53)
+  const double frac = w - static_cast<double>(n);  // exact
+  if (std::abs(frac - 0.5) <= w * 2.3e-16) return append_precise(out, v, digits);
+  if (frac > 0.5) ++n;
+  if (n == static_cast<std::uint64_t>(kPow10[digits])) {  // 9.99... -> 10.0...
+    n /= 10;
+    ++x;
+  }
+  // The digits, two at a time in 32-bit arithmetic (a 64-bit division by 10 for each digit was the slow part),
+  // written backwards from d + digits.
+  char d[16];
+  char* end = d + digits;
+  auto two = [&](std::uint32_t u) {  // the last two digits of u
+    end -= 2;
+    std::memcpy(end, kPairs + 2 * (u % 100), 2);
+    return u / 100;
+  };
+  std::uint32_t high = static_cast<std::uint32_t>(n);
+  if (digits > 8) {
+    std::uint32_t low = static_cast<std::uint32_t>(n % 100000000);
+    for (int j = 0; j < 4; ++j) low = two(low);
+    high = static_cast<std::uint32_t>(n / 100000000);
+  }
+  while (end - d >= 2) high = two(high);
+  if (end > d) *--end = static_cast<char>('0' + high);
+  int k = digits;
+  while (k > 1 && d[k - 1] == '0') --k;  // %g drops trailing zeros
+  char o[40];
+  int m = 0;
+  if (v < 0) o[m++] = '-';
+  if (x >= -4 && x < digits) {  // fixed
+    if (x < 0) {
+      o[m++] = '0';
+      o[m++] = '.';
+      for (int i = 0; i < -x - 1; ++i) o[m++] = '0';
+      for (int i = 0; i < k; ++i) o[m++] = d[i];
+    } else {
+      for (int i = 0; i <= x; ++i) o[m++] = i < k ? d[i] : '0';
+      if (k > x + 1) {
+        o[m++] = '.';
+        for (int i = x + 1; i < k; ++i) o[m++] = d[i];
+      }
+    }
+  } else {  // scientific, an exponent of at least two digits
+    o[m++] = d[0];
+    if (k > 1) {
+      o[m++] = '.';
+      for (int i = 1; i < k; ++i) o[m++] = d[i];
+    }
+    o[m++] = 'e';
+    o[m++] = x < 0 ? '-' : '+';
+    const int ax = x < 0 ? -x : x;
+    if (ax >= 100) o[m++] = static_cast<char>('0' + ax / 100);
+    o[m++] = static_cast<char>('0' + ax / 10 % 10);
+    o[m++] = static_cast<char>('0' + ax % 10);
+  }
+  out.append(o, static_cast<std::size_t>(m));
+}
+
+}  // namespace wheelset::io
