@@ -71,11 +71,40 @@ class CubicSpline {
   std::vector<double> a_, b_, c_, d_;
 };
 
+// The Hermite segments are inline: the contact table evaluates several on one interval at one point, and the
+// compiler then shares their basis functions.
+
 /// Cubic Hermite segment on [x0, x1] with values f and slopes s at the ends.
-Eval3 hermite3(double x, double x0, double x1, double f0, double s0, double f1, double s1);
+inline Eval3 hermite3(double x, double x0, double x1, double f0, double s0, double f1, double s1) {
+  const double h = x1 - x0, t = (x - x0) / h;
+  const double t2 = t * t, t3 = t2 * t;
+  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+  const double d00 = 6 * t2 - 6 * t, d10 = 3 * t2 - 4 * t + 1, d01 = -6 * t2 + 6 * t, d11 = 3 * t2 - 2 * t;
+  const double e00 = 12 * t - 6, e10 = 6 * t - 4, e01 = -12 * t + 6, e11 = 6 * t - 2;
+  return {h00 * f0 + h * h10 * s0 + h01 * f1 + h * h11 * s1, (d00 * f0 + d01 * f1) / h + d10 * s0 + d11 * s1,
+          (e00 * f0 + e01 * f1) / (h * h) + (e10 * s0 + e11 * s1) / h};
+}
 
 /// Quintic Hermite segment on [x0, x1] with value, slope and second derivative at both ends (C2 when chained).
-Eval3 hermite5(double x, double x0, double x1, const Eval3& e0, const Eval3& e1);
+inline Eval3 hermite5(double x, double x0, double x1, const Eval3& e0, const Eval3& e1) {
+  // f(t) = sum of the six quintic Hermite basis functions on t in [0,1], with slopes scaled by h and second
+  // derivatives by h^2.
+  const double h = x1 - x0, t = (x - x0) / h;
+  const double t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
+  const double H0 = 1 - 10 * t3 + 15 * t4 - 6 * t5, H1 = t - 6 * t3 + 8 * t4 - 3 * t5;
+  const double H2 = 0.5 * (t2 - 3 * t3 + 3 * t4 - t5), H3 = 0.5 * (t3 - 2 * t4 + t5);
+  const double H4 = -4 * t3 + 7 * t4 - 3 * t5, H5 = 10 * t3 - 15 * t4 + 6 * t5;
+  const double D0 = -30 * t2 + 60 * t3 - 30 * t4, D1 = 1 - 18 * t2 + 32 * t3 - 15 * t4;
+  const double D2 = 0.5 * (2 * t - 9 * t2 + 12 * t3 - 5 * t4), D3 = 0.5 * (3 * t2 - 8 * t3 + 5 * t4);
+  const double D4 = -12 * t2 + 28 * t3 - 15 * t4, D5 = 30 * t2 - 60 * t3 + 30 * t4;
+  const double S0 = -60 * t + 180 * t2 - 120 * t3, S1 = -36 * t + 96 * t2 - 60 * t3;
+  const double S2 = 0.5 * (2 - 18 * t + 36 * t2 - 20 * t3), S3 = 0.5 * (6 * t - 24 * t2 + 20 * t3);
+  const double S4 = -24 * t + 84 * t2 - 60 * t3, S5 = 60 * t - 180 * t2 + 120 * t3;
+  const double a0 = e0.f, a1 = h * e0.d1, a2 = h * h * e0.d2, b0 = e1.f, b1 = h * e1.d1, b2 = h * h * e1.d2;
+  return {H0 * a0 + H1 * a1 + H2 * a2 + H3 * b2 + H4 * b1 + H5 * b0,
+          (D0 * a0 + D1 * a1 + D2 * a2 + D3 * b2 + D4 * b1 + D5 * b0) / h,
+          (S0 * a0 + S1 * a1 + S2 * a2 + S3 * b2 + S4 * b1 + S5 * b0) / (h * h)};
+}
 
 /// Solves a tridiagonal system in place: sub[i] x[i-1] + diag[i] x[i] + sup[i] x[i+1] = rhs[i] (Thomas
 /// algorithm, no pivoting: callers pass diagonally dominant systems). rhs is overwritten with the solution.
