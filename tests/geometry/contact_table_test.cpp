@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "geometry_fixtures.hpp"
 #include "wheelset/core/error.hpp"
@@ -168,6 +169,34 @@ TEST(ContactTable, BadCsvNamesFileLineAndColumn) {
     EXPECT_NE(std::string(e.what()).find("'z'"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(ContactTable, ConstraintAtGivesAtsNumbersBitForBit) {
+  // The dynamics' lean query against the full one, across the table (its jumps and both ends included), yawed and
+  // beyond the ends.
+  const auto& table = s1002_table();
+  std::vector<double> ys;
+  for (double y = table.y_min() - 1e-3; y <= table.y_max() + 1e-3; y += 7.3e-6) ys.push_back(y);
+  for (double b : table.branch_boundaries()) ys.insert(ys.end(), {b, std::nextafter(b, -1.0), std::nextafter(b, 1.0)});
+  for (double y : ys)
+    for (double psi : {0.0, 4e-3, -9e-3}) {
+      const geometry::TableSample s = table.at(y, psi);
+      geometry::ConstraintSample c;
+      table.constraint_at(y, psi, c);
+      const double full[] = {s.y, s.psi, s.z, s.z_y, s.z_yy, s.z_psi, s.z_psipsi, s.z_ypsi,
+                             s.phi, s.phi_y, s.phi_yy, s.phi_psi, s.phi_psipsi, s.phi_ypsi};
+      const double lean[] = {c.y, c.psi, c.z, c.z_y, c.z_yy, c.z_psi, c.z_psipsi, c.z_ypsi,
+                             c.phi, c.phi_y, c.phi_yy, c.phi_psi, c.phi_psipsi, c.phi_ypsi};
+      for (int j = 0; j < 14; ++j) ASSERT_EQ(full[j], lean[j]) << "y " << y << " psi " << psi << " field " << j;
+      for (int i = 0; i < 2; ++i) {
+        const geometry::ContactPoint& a = s.wheel[i].contact[0];
+        const geometry::ActiveContact& b = c.wheel[i];
+        const double fa[] = {a.r, a.dr_dy, a.delta, a.ddelta_dy, a.a, a.da_dy, a.A, a.B};
+        const double fb[] = {b.r, b.dr_dy, b.delta, b.ddelta_dy, b.a, b.da_dy, b.A, b.B};
+        for (int j = 0; j < 8; ++j) ASSERT_EQ(fa[j], fb[j]) << "y " << y << " wheel " << i << " field " << j;
+        ASSERT_EQ(a.zone, c.zone[i]) << y;
+      }
+    }
 }
 
 TEST(ContactTable, QueryOutsideTheTableIsClampedAndFlagged) {

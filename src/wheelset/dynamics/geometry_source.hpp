@@ -77,6 +77,8 @@ struct GeometryLimits {
 
 class GeometrySource {
  public:
+  /// A contact held at a jump y_j is sampled at y_j -/+ kJumpSide, on the tread's and on the flange's branch.
+  static constexpr double kJumpSide = 1e-9;  // [m]
   virtual ~GeometrySource() = default;
   /// The constraint at lateral displacement y [m] and yaw psi [rad]. Must be cheap and allocation-free.
   virtual void at(double y, double psi, ConstraintGeometry& out) const = 0;

@@ -213,7 +213,7 @@ void WheelsetModel::locked_constraint(int k, const double u[2], double psi, Rela
 
 void WheelsetModel::constraint_at_jump(int k, double yf, const double u[2], double psi, RelativeConstraint& tread,
                                        RelativeConstraint& flange) const {
-  const double s = k == 0 ? 1.0 : -1.0, eps = 1e-9;
+  const double s = k == 0 ? 1.0 : -1.0, eps = GeometrySource::kJumpSide;
   for (const double side : {-1.0, 1.0}) {
     RelativeConstraint& g = side < 0 ? tread : flange;
     if (config_.rails.flexible) {

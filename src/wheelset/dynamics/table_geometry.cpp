@@ -56,12 +56,18 @@ TableGeometry::TableGeometry(std::shared_ptr<const geometry::ContactTable> table
     jumps_[side] = ev.side[static_cast<std::size_t>(side)].jump_y;
     std::sort(jumps_[side].begin(), jumps_[side].end());
   }
+  for (int side = 0; side < 2; ++side)
+    for (double yj : jumps_[side])
+      for (double d : {-kJumpSide, kJumpSide}) prepared_.push_back(table_->prepare(yj + d));
   const geometry::TableSample c = table_->at(0.0);
   half_spacing_ = 0.5 * (c.wheel[0].contact[0].a + c.wheel[1].contact[0].a);
 }
 
 void TableGeometry::at(double y, double psi, ConstraintGeometry& g) const {
-  const geometry::TableSample s = table_->at(y, psi);
+  geometry::ConstraintSample s;
+  const auto p = std::find_if(prepared_.begin(), prepared_.end(), [y](const auto& q) { return q.y == y; });
+  if (p != prepared_.end()) table_->constraint_at(*p, psi, s);
+  else table_->constraint_at(y, psi, s);
   g.z = s.z;
   g.z_y = s.z_y;
   g.z_yy = s.z_yy;
@@ -75,7 +81,7 @@ void TableGeometry::at(double y, double psi, ConstraintGeometry& g) const {
   g.phi_ypsi = s.phi_ypsi;
   g.phi_psipsi = s.phi_psipsi;
   for (int i = 0; i < 2; ++i) {
-    const geometry::ContactPoint& c = s.wheel[static_cast<std::size_t>(i)].contact[0];
+    const geometry::ActiveContact& c = s.wheel[static_cast<std::size_t>(i)];
     WheelContact& w = g.wheel[i];
     w.r = c.r;
     w.delta = c.delta;
@@ -83,7 +89,7 @@ void TableGeometry::at(double y, double psi, ConstraintGeometry& g) const {
     w.axial_y = c.da_dy;
     w.r_y = c.dr_dy;
     w.delta_y = c.ddelta_dy;
-    w.flange = c.zone == geometry::Zone::flange;
+    w.flange = s.zone[static_cast<std::size_t>(i)] == geometry::Zone::flange;
     const double A = std::max(c.A, 1e-6), B = std::max(c.B, 1e-3 * A);
     const contact::HertzCoefficients k = hertz_->at(std::max(A, B) / std::min(A, B));
     const double cc = std::cbrt(3.0 / (4.0 * E_star_ * (A + B)));

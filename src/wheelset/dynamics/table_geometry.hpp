@@ -31,6 +31,9 @@ class TableGeometry final : public GeometrySource {
   GeometryLimits limits_;
   double half_spacing_ = 0;
   std::vector<double> jumps_[2];  // ascending
+  // Both sides of every jump (y_j -/+ kJumpSide), where a locked contact holds y: prepared once (ContactTable::
+  // prepare), half of a flanging run's queries.
+  std::vector<geometry::ContactTable::Prepared> prepared_;
 };
 
 }  // namespace wheelset::dynamics

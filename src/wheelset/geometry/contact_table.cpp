@@ -36,19 +36,42 @@ ContactPoint lerp_contact(const ContactPoint& a, const ContactPoint& b, double w
 
 }  // namespace
 
+ActiveTerms active_terms(const ContactPoint& a, const ContactPoint& b, double y, double x0, double x1) {
+  const double w = (y - x0) / (x1 - x0);
+  ActiveTerms t;
+  t.r = core::hermite3(y, x0, x1, a.r, a.dr_dy, b.r, b.dr_dy);
+  t.delta = core::hermite3(y, x0, x1, a.delta, a.ddelta_dy, b.delta, b.ddelta_dy);
+  t.a = core::hermite3(y, x0, x1, a.a, a.da_dy, b.a, b.da_dy);
+  t.r_psipsi = lerp(a.r_psipsi, b.r_psipsi, w);
+  t.B = lerp(a.B, b.B, w);
+  t.cos_delta = std::cos(t.delta.f);
+  return t;
+}
+
+ActiveContact active_at(const ActiveTerms& t, double q) {
+  ActiveContact r;
+  r.r = t.r.f + q * t.r_psipsi;
+  r.dr_dy = t.r.d1;
+  r.delta = t.delta.f;
+  r.ddelta_dy = t.delta.d1;
+  r.a = t.a.f;
+  r.da_dy = t.a.d1;
+  r.A = t.cos_delta / (2 * r.r);
+  r.B = t.B;
+  return r;
+}
+
 ContactPoint interpolate_contact(const ContactPoint& a, const ContactPoint& b, double y, double x0, double x1,
                                  double q) {
   ContactPoint r = lerp_contact(a, b, (y - x0) / (x1 - x0));
-  const core::Eval3 er = core::hermite3(y, x0, x1, a.r, a.dr_dy, b.r, b.dr_dy);
-  const core::Eval3 ed = core::hermite3(y, x0, x1, a.delta, a.ddelta_dy, b.delta, b.ddelta_dy);
-  const core::Eval3 ea = core::hermite3(y, x0, x1, a.a, a.da_dy, b.a, b.da_dy);
-  r.r = er.f + q * r.r_psipsi;
-  r.dr_dy = er.d1;
-  r.delta = ed.f;
-  r.ddelta_dy = ed.d1;
-  r.a = ea.f;
-  r.da_dy = ea.d1;
-  r.A = std::cos(r.delta) / (2 * r.r);
+  const ActiveContact c = interpolate_active(a, b, y, x0, x1, q);
+  r.r = c.r;
+  r.dr_dy = c.dr_dy;
+  r.delta = c.delta;
+  r.ddelta_dy = c.ddelta_dy;
+  r.a = c.a;
+  r.da_dy = c.da_dy;
+  r.A = c.A;
   return r;
 }
 
@@ -153,15 +176,14 @@ std::vector<double> ContactTable::branch_boundaries() const {
   return out;
 }
 
-TableSample ContactTable::at(double y, double psi) const noexcept {
-  TableSample s;
-  s.y = y;
-  s.psi = psi;
-  if (branches_.empty()) return s;
+ContactTable::Prepared ContactTable::locate(double y) const noexcept {
+  Prepared p;
+  p.y = y;
   if (y < y_min_ || y > y_max_) {
-    s.in_range = false;
+    p.in_range = false;
     y = std::clamp(y, y_min_, y_max_);
   }
+  p.y_clamped = y;
   // Branch: the last one starting at or before y; at a boundary with y > 0 that is the outer (+y) branch; for y < 0
   // take the branch ending at y instead (the outer, -y side).
   std::size_t b = 0;
@@ -176,7 +198,7 @@ TableSample ContactTable::at(double y, double psi) const noexcept {
     if (y < 0 && b > 0 && branches_[b].front().y == y) b = b - 1;
   }
   const auto& br = branches_[b];
-  s.branch = static_cast<int>(b);
+  p.branch = b;
   // Interval: k with br[k].y <= y < br[k + 1].y (clamped to the branch). The yaw splines' knots are the branch's
   // points (less any failed yawed solve) in one array of doubles, far quicker to search than the (large) points:
   // their interval is tried first.
@@ -191,14 +213,21 @@ TableSample ContactTable::at(double y, double psi) const noexcept {
     }
     k = lo;
   }
+  p.k = k;
   const TablePoint& p0 = br[k];
   const TablePoint& p1 = br[k + 1];
-  const double x0 = p0.y, x1 = p1.y;
-  const core::Eval3 z = core::hermite5(y, x0, x1, p0.z, p1.z);
-  const core::Eval3 ph = core::hermite5(y, x0, x1, p0.phi, p1.phi);
+  p.z = core::hermite5(y, p0.y, p1.y, p0.z, p1.z);
+  p.phi = core::hermite5(y, p0.y, p1.y, p0.phi, p1.phi);
   std::size_t hint_z = k, hint_phi = k;  // (the splines' knots are the branch's points, see above)
-  const core::Eval3 z2 = z2_[b].eval(y, hint_z), p2 = phi2_[b].eval(y, hint_phi);
+  p.z2 = z2_[b].eval(y, hint_z);
+  p.phi2 = phi2_[b].eval(y, hint_phi);
+  return p;
+}
+
+void ContactTable::shape(const Prepared& p, double psi, TableShape& s) noexcept {
+  const core::Eval3 &z = p.z, &ph = p.phi, &z2 = p.z2, &p2 = p.phi2;
   const double q = 0.5 * psi * psi;
+  s.psi = psi;
   s.z = z.f + q * z2.f;
   s.z_y = z.d1 + q * z2.d1;
   s.z_yy = z.d2 + q * z2.d2;
@@ -211,6 +240,46 @@ TableSample ContactTable::at(double y, double psi) const noexcept {
   s.phi_psi = p2.f * psi;
   s.phi_psipsi = p2.f;
   s.phi_ypsi = p2.d1 * psi;
+}
+
+ContactTable::Prepared ContactTable::prepare(double y) const noexcept {
+  if (branches_.empty()) return {};
+  Prepared p = locate(y);
+  const TablePoint& p0 = branches_[p.branch][p.k];
+  const TablePoint& p1 = branches_[p.branch][p.k + 1];
+  for (int i = 0; i < 2; ++i)
+    p.contact[i] = active_terms(p0.wheel[i].contact[0], p1.wheel[i].contact[0], p.y_clamped, p0.y, p1.y);
+  return p;
+}
+
+void ContactTable::constraint_at(const Prepared& p, double psi, ConstraintSample& out) const noexcept {
+  out.y = p.y;
+  shape(p, psi, out);
+  const double q = 0.5 * psi * psi;
+  for (int i = 0; i < 2; ++i) {
+    out.wheel[i] = active_at(p.contact[i], q);
+    out.zone[i] = out.wheel[i].delta >= info_.flange_angle_threshold ? Zone::flange : Zone::tread;
+  }
+}
+
+void ContactTable::constraint_at(double y, double psi, ConstraintSample& out) const noexcept {
+  if (branches_.empty()) return;
+  constraint_at(prepare(y), psi, out);
+}
+
+TableSample ContactTable::at(double y, double psi) const noexcept {
+  TableSample s;
+  s.y = y;
+  s.psi = psi;
+  if (branches_.empty()) return s;
+  const Prepared iv = locate(y);
+  s.in_range = iv.in_range;
+  s.branch = static_cast<int>(iv.branch);
+  shape(iv, psi, s);
+  y = iv.y_clamped;
+  const TablePoint& p0 = branches_[iv.branch][iv.k];
+  const TablePoint& p1 = branches_[iv.branch][iv.k + 1];
+  const double x0 = p0.y, x1 = p1.y, q = 0.5 * psi * psi;
   const double w = (y - x0) / (x1 - x0);
   for (int i = 0; i < 2; ++i) {
     const ContactPoint& a = p0.wheel[i].contact[0];

@@ -80,9 +80,27 @@ struct ContactPoint {
   bool hertzian() const { return A > 0 && B > 0; }
 };
 
+/// What the dynamics reads of an active contact (a part of ContactPoint).
+struct ActiveContact {
+  double r = 0, dr_dy = 0, delta = 0, ddelta_dy = 0, a = 0, da_dy = 0;  ///< as in ContactPoint
+  double A = 0, B = 0;                                                  ///< Hertz gap coefficients [1/m]
+};
+
 /// The active contact at y between two tabulated points at x0 (`a`) and x1 (`b`): r, delta and a by cubic Hermite
-/// with their y-derivatives, the other fields linearly (the zone of the nearer point), r raised by
-/// q r_psipsi (q = psi^2/2, the yaw term), and the rolling-direction curvature A = cos(delta)/(2 r).
+/// with their y-derivatives, r raised by q r_psipsi (q = psi^2/2, the yaw term; r_psipsi and B linearly), and the
+/// rolling-direction curvature A = cos(delta)/(2 r). In two parts: the terms at y, then the contact at q.
+struct ActiveTerms {
+  core::Eval3 r, delta, a;
+  double r_psipsi = 0, B = 0, cos_delta = 1;
+};
+ActiveTerms active_terms(const ContactPoint& a, const ContactPoint& b, double y, double x0, double x1);
+ActiveContact active_at(const ActiveTerms& t, double q);
+inline ActiveContact interpolate_active(const ContactPoint& a, const ContactPoint& b, double y, double x0, double x1,
+                                        double q = 0) {
+  return active_at(active_terms(a, b, y, x0, x1), q);
+}
+
+/// The same with every other field of ContactPoint linearly (the zone of the nearer point).
 ContactPoint interpolate_contact(const ContactPoint& a, const ContactPoint& b, double y, double x0, double x1,
                                  double q = 0);
 
@@ -94,13 +112,23 @@ struct WheelContacts {
   bool two_point(double tolerance) const { return count == 2 && contact[1].gap <= tolerance; }
 };
 
-/// Result of ContactTable::at().
-struct TableSample {
+/// The constraint's shape at (y, psi): z, phi and their partial derivatives.
+struct TableShape {
   double y = 0, psi = 0;                ///< the query [m], [rad]
   double z = 0, z_y = 0, z_yy = 0;      ///< [m], [-], [1/m]
   double phi = 0, phi_y = 0, phi_yy = 0;///< [rad], [rad/m], [rad/m^2]
   double z_psi = 0, z_psipsi = 0, z_ypsi = 0;        ///< [m/rad], [m/rad^2], [1/rad]
   double phi_psi = 0, phi_psipsi = 0, phi_ypsi = 0;  ///< [-], [1/rad], [1/(m rad)]
+};
+
+/// Result of ContactTable::constraint_at(): what the dynamics reads.
+struct ConstraintSample : TableShape {
+  std::array<ActiveContact, 2> wheel{};  ///< the active contacts [left, right]
+  std::array<Zone, 2> zone{};            ///< their zones (delta against the table's flange angle threshold)
+};
+
+/// Result of ContactTable::at().
+struct TableSample : TableShape {
   std::array<WheelContacts, 2> wheel{};  ///< [left, right]
   int branch = 0;                        ///< branch index (increasing with y)
   bool in_range = true;                  ///< false: y outside [y_min, y_max]; the values are those at the nearest end
@@ -149,6 +177,22 @@ class ContactTable {
 
   /// Interpolated sample at (y, psi). Never allocates; y outside the table is clamped (in_range = false).
   TableSample at(double y, double psi = 0.0) const noexcept;
+  /// The part of at() the dynamics reads, for a third of its cost: the same numbers, bit for bit (y clamped alike).
+  void constraint_at(double y, double psi, ConstraintSample& out) const noexcept;
+
+  /// The terms of a sample at one y that do not depend on psi (everything but the yaw's multiples): prepared once
+  /// for a y queried again and again (the model holds a wheel's contact at a jump while its flange is locked), then
+  /// constraint_at(prepared, psi) for a tenth of the cost of the query at y, with the same numbers bit for bit.
+  struct Prepared {
+    double y = 0;  // the query
+    std::size_t branch = 0, k = 0;
+    bool in_range = true;
+    double y_clamped = 0;
+    core::Eval3 z, phi, z2, phi2;
+    std::array<ActiveTerms, 2> contact{};
+  };
+  Prepared prepare(double y) const noexcept;
+  void constraint_at(const Prepared& p, double psi, ConstraintSample& out) const noexcept;
 
   double y_min() const { return y_min_; }
   double y_max() const { return y_max_; }
@@ -173,6 +217,11 @@ class ContactTable {
   double delta_r(double y) const;
 
  private:
+  // The interval of y (br[k].y <= y < br[k + 1].y, clamped to the branch) and the shape's terms there (prepare()
+  // without the contacts); the shape at psi from them.
+  Prepared locate(double y) const noexcept;
+  static void shape(const Prepared& p, double psi, TableShape& s) noexcept;
+
   std::vector<std::vector<TablePoint>> branches_;
   std::vector<core::CubicSpline> z2_, phi2_;  // per branch: z_psipsi(y), phi_psipsi(y)
   TableEvents events_;
