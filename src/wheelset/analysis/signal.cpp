@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <complex>
-#include <deque>
 #include <limits>
 #include <numbers>
 
@@ -75,12 +74,15 @@ std::vector<double> held_level(const std::vector<double>& x, int window) {
   WHEELSET_ASSERT(window >= 1);
   const auto w = static_cast<std::size_t>(window);
   std::vector<double> out(x.size(), std::numeric_limits<double>::quiet_NaN());
-  std::deque<std::size_t> q;  // indices of increasing values: the window's minimum at the front
+  // q[head, tail): indices of increasing values, the window's minimum at the front (each index enters once, so
+  // a vector of x's size holds the queue: two thirds of the instructions of a std::deque).
+  std::vector<std::size_t> q(x.size());
+  std::size_t head = 0, tail = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    while (!q.empty() && x[q.back()] >= x[i]) q.pop_back();
-    q.push_back(i);
-    if (q.front() + w <= i) q.pop_front();
-    if (i + 1 >= w) out[i] = x[q.front()];
+    while (tail > head && x[q[tail - 1]] >= x[i]) --tail;
+    q[tail++] = i;
+    if (q[head] + w <= i) ++head;
+    if (i + 1 >= w) out[i] = x[q[head]];
   }
   return out;
 }
