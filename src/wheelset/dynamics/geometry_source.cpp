@@ -100,21 +100,23 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
   // roll then solves G(phi) = phi - phi(y_L(phi), y_R(phi)) = 0. Both scalar solves are safeguarded and converge
   // across the kinks of Phi at contact jumps, where Newton on the coupled pair (y_L, y_R) cycled: with the
   // wheelset at a flange, the other wheel's sample lies beyond that flange's jump on the rigid table.
-  bool converged = true;
+  // The iterations read the roll alone (side_roll), then the shape (side_sample without the Hertz ellipses); the
+  // last evaluation, at the solution, the whole samples.
+  bool converged = true, ellipses = false;
   auto place = [&](int i, double phi) {
     if (i != fixed_side) {
       const double target = u[i] + r * phi;
       const core::RootResult p = core::safeguarded_newton(
           [&](double yi, double& d) {
-            side_sample(i, yi, y[1 - i], psi, s[i]);
-            d = 1 + r * s[i].phi_y;
-            return yi + r * s[i].phi - target;
+            const core::Eval3 roll = side_roll(i, yi, y[1 - i], psi);
+            d = 1 + r * roll.d1;
+            return yi + r * roll.f - target;
           },
           y[i], 1e-4, 1e-15);
       converged = converged && p.converged;
       y[i] = p.x;
     }
-    side_sample(i, y[i], y[1 - i], psi, s[i]);
+    side_sample(i, y[i], y[1 - i], psi, s[i], ellipses);
   };
   auto residual = [&](double phi, double& dG) {
     place(0, phi);
@@ -125,11 +127,12 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
       if (i != fixed_side) dG -= c.phi_q[i] * r / (1 + r * s[i].phi_y);
     return phi - c.phi;
   };
-  side_sample(0, y[0], y[1], psi, s[0]);
-  side_sample(1, y[1], y[0], psi, s[1]);
+  side_sample(0, y[0], y[1], psi, s[0], false);
+  side_sample(1, y[1], y[0], psi, s[1], false);
   const core::RootResult roll = core::safeguarded_newton(residual, combine_sides(s[0], s[1]).phi, 1e-4, 1e-14);
   double dG = 0;
   converged = true;
+  ellipses = true;
   residual(roll.x, dG);
   converged = converged && roll.converged;
   Eigen::Matrix2d Fy;
@@ -194,19 +197,39 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
   out.sample_y[1] = y[1];
 }
 
-void GeometrySource::side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& g) const {
-  const std::vector<double>& J = jumps(1 - i);
+core::Eval3 GeometrySource::roll_at(double y, double psi) const {
+  ConstraintGeometry g;
+  at(y, psi, g);
+  return {g.phi, g.phi_y, g.phi_yy};
+}
+
+namespace {
+
+constexpr double kInside = 1e-10;  // [m] off the other wheel's jump, on the branch of its sample
+
+// Where side_sample() takes wheel i's sample at y when the other wheel's sample is at y_other: y itself (returns
+// false) or, beyond a jump of the other wheel, the point b inside the other sample's branch (returns true).
+bool off_branch(const std::vector<double>& other_jumps, double y, double y_other, double& b) {
+  const std::vector<double>& J = other_jumps;
   // The other wheel's branch (lo, hi) at y_other; at a jump itself the outer one, as at() takes it.
   const auto above = y_other < 0 ? std::lower_bound(J.begin(), J.end(), y_other)
                                  : std::upper_bound(J.begin(), J.end(), y_other);
   const double lo = above == J.begin() ? -HUGE_VAL : *(above - 1), hi = above == J.end() ? HUGE_VAL : *above;
-  if (y > lo && y < hi) {
-    at(y, psi, g);
-    return;
-  }
-  constexpr double inside = 1e-10;  // [m] off the jump, on the branch of y_other
-  const double b = y <= lo ? lo + inside : hi - inside, d = y - b;
-  at(b, psi, g);
+  if (y > lo && y < hi) return false;
+  b = y <= lo ? lo + kInside : hi - kInside;
+  return true;
+}
+
+}  // namespace
+
+void GeometrySource::side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& g,
+                                 bool ellipses) const {
+  double b = y;
+  const bool off = off_branch(jumps(1 - i), y, y_other, b);
+  if (ellipses) at(b, psi, g);
+  else shape_at(b, psi, g);
+  if (!off) return;
+  const double d = y - b;
   // In y to second order; the yaw partials to first order (their y-derivatives beyond z_ypsi are not known).
   g.z += (g.z_y + 0.5 * g.z_yy * d) * d;
   g.z_y += g.z_yy * d;
@@ -218,6 +241,17 @@ void GeometrySource::side_sample(int i, double y, double y_other, double psi, Co
   w.r += w.r_y * d;
   w.delta += w.delta_y * d;
   w.axial += w.axial_y * d;
+}
+
+core::Eval3 GeometrySource::side_roll(int i, double y, double y_other, double psi) const {
+  double b = y;
+  const bool off = off_branch(jumps(1 - i), y, y_other, b);
+  core::Eval3 p = roll_at(b, psi);
+  if (!off) return p;
+  const double d = y - b;
+  p.f += (p.d1 + 0.5 * p.d2 * d) * d;  // as side_sample()
+  p.d1 += p.d2 * d;
+  return p;
 }
 
 const std::vector<double>& GeometrySource::jumps(int) const {

@@ -7,6 +7,8 @@
 #include <limits>
 #include <vector>
 
+#include "wheelset/core/spline.hpp"
+
 namespace wheelset::dynamics {
 
 /// The contact of one wheel with its rail.
@@ -82,6 +84,11 @@ class GeometrySource {
   virtual ~GeometrySource() = default;
   /// The constraint at lateral displacement y [m] and yaw psi [rad]. Must be cheap and allocation-free.
   virtual void at(double y, double psi, ConstraintGeometry& out) const = 0;
+  /// at() without the wheels' Hertz ellipses (ka, kb 0 or as at()), for the solves that iterate on the shape of the
+  /// constraint (at_relative). The default is at().
+  virtual void shape_at(double y, double psi, ConstraintGeometry& out) const { at(y, psi, out); }
+  /// The roll of at(y, psi) with its first and second y-derivatives, alone. The default evaluates at().
+  virtual core::Eval3 roll_at(double y, double psi) const;
   /// The constraint for rails displaced independently (flexible rails, docs/model.md §12.5 option (b)). The default
   /// builds it from the rigid constraint (docs/model.md §5.1): wheel i's contact and axle-point height are those of the
   /// rigid constraint at y_i, where y_i is u_i shifted by the difference between the actual roll and the rigid
@@ -103,7 +110,10 @@ class GeometrySource {
   /// jump between them (taken on y_other's side), with wheel i's contact data continued linearly. Near that jump
   /// the rigid constraint holds the other wheel on the wrong branch: its kinks (and, with yaw, steps of the yaw
   /// terms) are not wheel i's.
-  void side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& out) const;
+  /// `ellipses` false: from shape_at(), without the Hertz ellipses.
+  void side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& out, bool ellipses = true) const;
+  /// The roll phi and phi_y of side_sample() alone (from roll_at()).
+  core::Eval3 side_roll(int i, double y, double y_other, double psi) const;
   /// Nominal rolling radius r0 [m] (the centred rolling radius).
   virtual double nominal_radius() const = 0;
 };

@@ -63,7 +63,11 @@ TableGeometry::TableGeometry(std::shared_ptr<const geometry::ContactTable> table
   half_spacing_ = 0.5 * (c.wheel[0].contact[0].a + c.wheel[1].contact[0].a);
 }
 
-void TableGeometry::at(double y, double psi, ConstraintGeometry& g) const {
+void TableGeometry::at(double y, double psi, ConstraintGeometry& g) const { sample(y, psi, g, true); }
+
+void TableGeometry::shape_at(double y, double psi, ConstraintGeometry& g) const { sample(y, psi, g, false); }
+
+void TableGeometry::sample(double y, double psi, ConstraintGeometry& g, bool ellipses) const {
   geometry::ConstraintSample s;
   const auto p = std::find_if(prepared_.begin(), prepared_.end(), [y](const auto& q) { return q.y == y; });
   if (p != prepared_.end()) table_->constraint_at(*p, psi, s);
@@ -90,6 +94,10 @@ void TableGeometry::at(double y, double psi, ConstraintGeometry& g) const {
     w.r_y = c.dr_dy;
     w.delta_y = c.ddelta_dy;
     w.flange = s.zone[static_cast<std::size_t>(i)] == geometry::Zone::flange;
+    if (!ellipses) {
+      w.ka = w.kb = 0;
+      continue;
+    }
     const double A = std::max(c.A, 1e-6), B = std::max(c.B, 1e-3 * A);
     const contact::HertzCoefficients k = hertz_->at(std::max(A, B) / std::min(A, B));
     const double cc = std::cbrt(3.0 / (4.0 * E_star_ * (A + B)));

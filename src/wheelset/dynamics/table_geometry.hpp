@@ -18,6 +18,8 @@ class TableGeometry final : public GeometrySource {
  public:
   TableGeometry(std::shared_ptr<const geometry::ContactTable> table, const contact::Elastic& elastic);
   void at(double y, double psi, ConstraintGeometry& out) const override;
+  void shape_at(double y, double psi, ConstraintGeometry& out) const override;
+  core::Eval3 roll_at(double y, double psi) const override { return table_->roll_at(y, psi); }
   GeometryLimits limits() const override { return limits_; }
   double centred_half_spacing() const override { return half_spacing_; }
   double nominal_radius() const override { return table_->info().r0; }
@@ -34,6 +36,8 @@ class TableGeometry final : public GeometrySource {
   // Both sides of every jump (y_j -/+ kJumpSide), where a locked contact holds y: prepared once (ContactTable::
   // prepare), half of a flanging run's queries.
   std::vector<geometry::ContactTable::Prepared> prepared_;
+  // at() with or without the Hertz ellipses.
+  void sample(double y, double psi, ConstraintGeometry& g, bool ellipses) const;
 };
 
 }  // namespace wheelset::dynamics

@@ -176,7 +176,7 @@ std::vector<double> ContactTable::branch_boundaries() const {
   return out;
 }
 
-ContactTable::Prepared ContactTable::locate(double y) const noexcept {
+ContactTable::Prepared ContactTable::find(double y) const noexcept {
   Prepared p;
   p.y = y;
   if (y < y_min_ || y > y_max_) {
@@ -199,12 +199,18 @@ ContactTable::Prepared ContactTable::locate(double y) const noexcept {
   }
   const auto& br = branches_[b];
   p.branch = b;
-  // Interval: k with br[k].y <= y < br[k + 1].y (clamped to the branch). The yaw splines' knots are the branch's
-  // points (less any failed yawed solve) in one array of doubles, far quicker to search than the (large) points:
-  // their interval is tried first.
+  // Interval: k with br[k].y <= y < br[k + 1].y (clamped to the branch); one k satisfies it. The branch's points lie
+  // on the table's uniform grid but for its ends (at jumps): y's place between the ends, then a step or two either
+  // way, finds it without searching the (large) points; bisection if not.
   const std::size_t last = br.size() - 2;
-  std::size_t k = std::min(z2_[b].interval(y), last);
-  if (!((k == 0 || br[k].y <= y) && (k == last || y < br[k + 1].y))) {
+  auto holds = [&](std::size_t i) { return (i == 0 || br[i].y <= y) && (i == last || y < br[i + 1].y); };
+  const double u = (y - br.front().y) / (br.back().y - br.front().y) * static_cast<double>(last + 1);
+  std::size_t k = u > 0 ? std::min(static_cast<std::size_t>(u), last) : 0;
+  for (int step = 0; step < 3 && !holds(k); ++step) {
+    if (y < br[k].y) --k;  // (k > 0 here)
+    else ++k;              // (k < last)
+  }
+  if (!holds(k)) {
     std::size_t lo = 0, hi = br.size() - 1;
     while (hi - lo > 1) {
       const std::size_t mid = (lo + hi) / 2;
@@ -214,32 +220,58 @@ ContactTable::Prepared ContactTable::locate(double y) const noexcept {
     k = lo;
   }
   p.k = k;
-  const TablePoint& p0 = br[k];
-  const TablePoint& p1 = br[k + 1];
-  p.z = core::hermite5(y, p0.y, p1.y, p0.z, p1.z);
-  p.phi = core::hermite5(y, p0.y, p1.y, p0.phi, p1.phi);
-  std::size_t hint_z = k, hint_phi = k;  // (the splines' knots are the branch's points, see above)
-  p.z2 = z2_[b].eval(y, hint_z);
-  p.phi2 = phi2_[b].eval(y, hint_phi);
   return p;
 }
 
+ContactTable::Prepared ContactTable::locate(double y) const noexcept {
+  Prepared p = find(y);
+  y = p.y_clamped;
+  const TablePoint& p0 = branches_[p.branch][p.k];
+  const TablePoint& p1 = branches_[p.branch][p.k + 1];
+  p.z = core::hermite5(y, p0.y, p1.y, p0.z, p1.z);
+  p.phi = core::hermite5(y, p0.y, p1.y, p0.phi, p1.phi);
+  std::size_t hint_z = p.k, hint_phi = p.k;  // (the splines' knots are the branch's points, see find())
+  p.z2 = z2_[p.branch].eval(y, hint_z);
+  p.phi2 = phi2_[p.branch].eval(y, hint_phi);
+  return p;
+}
+
+namespace {
+
+// A quantity even in psi, f(y) + f2(y) psi^2/2, with its y-derivatives (to second order).
+core::Eval3 even_in_psi(const core::Eval3& f, const core::Eval3& f2, double q) {
+  return {f.f + q * f2.f, f.d1 + q * f2.d1, f.d2 + q * f2.d2};
+}
+
+}  // namespace
+
 void ContactTable::shape(const Prepared& p, double psi, TableShape& s) noexcept {
-  const core::Eval3 &z = p.z, &ph = p.phi, &z2 = p.z2, &p2 = p.phi2;
+  const core::Eval3 &z2 = p.z2, &p2 = p.phi2;
   const double q = 0.5 * psi * psi;
   s.psi = psi;
-  s.z = z.f + q * z2.f;
-  s.z_y = z.d1 + q * z2.d1;
-  s.z_yy = z.d2 + q * z2.d2;
+  const core::Eval3 z = even_in_psi(p.z, z2, q), ph = even_in_psi(p.phi, p2, q);
+  s.z = z.f;
+  s.z_y = z.d1;
+  s.z_yy = z.d2;
   s.z_psi = z2.f * psi;
   s.z_psipsi = z2.f;
   s.z_ypsi = z2.d1 * psi;
-  s.phi = ph.f + q * p2.f;
-  s.phi_y = ph.d1 + q * p2.d1;
-  s.phi_yy = ph.d2 + q * p2.d2;
+  s.phi = ph.f;
+  s.phi_y = ph.d1;
+  s.phi_yy = ph.d2;
   s.phi_psi = p2.f * psi;
   s.phi_psipsi = p2.f;
   s.phi_ypsi = p2.d1 * psi;
+}
+
+core::Eval3 ContactTable::roll_at(double y, double psi) const noexcept {
+  if (branches_.empty()) return {};
+  const Prepared p = find(y);
+  const TablePoint& p0 = branches_[p.branch][p.k];
+  const TablePoint& p1 = branches_[p.branch][p.k + 1];
+  std::size_t hint = p.k;
+  return even_in_psi(core::hermite5(p.y_clamped, p0.y, p1.y, p0.phi, p1.phi), phi2_[p.branch].eval(p.y_clamped, hint),
+                     0.5 * psi * psi);
 }
 
 ContactTable::Prepared ContactTable::prepare(double y) const noexcept {

@@ -194,6 +194,10 @@ class ContactTable {
   Prepared prepare(double y) const noexcept;
   void constraint_at(const Prepared& p, double psi, ConstraintSample& out) const noexcept;
 
+  /// The roll phi and its y-derivatives at (y, psi) alone (at()'s numbers, bit for bit): what the solves of the
+  /// flexible rails' constraint iterate on.
+  core::Eval3 roll_at(double y, double psi) const noexcept;
+
   double y_min() const { return y_min_; }
   double y_max() const { return y_max_; }
   const TableEvents& events() const { return events_; }
@@ -217,8 +221,9 @@ class ContactTable {
   double delta_r(double y) const;
 
  private:
-  // The interval of y (br[k].y <= y < br[k + 1].y, clamped to the branch) and the shape's terms there (prepare()
-  // without the contacts); the shape at psi from them.
+  // The interval of y (br[k].y <= y < br[k + 1].y, clamped to the branch; find()), and with it the shape's terms
+  // there (locate(): prepare() without the contacts); the shape at psi from them.
+  Prepared find(double y) const noexcept;
   Prepared locate(double y) const noexcept;
   static void shape(const Prepared& p, double psi, TableShape& s) noexcept;
 
