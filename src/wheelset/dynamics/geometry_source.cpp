@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <variant>
 
 #include "wheelset/core/roots.hpp"
 
@@ -34,55 +36,94 @@ RelativeConstraint split(const ConstraintGeometry& g) {
 
 namespace {
 
-/// A function of v = (y_L, y_R, psi) with its gradient and Hessian (second-order forward differentiation): the
-/// algebra of combine_sides, so that its derivatives are those of the function it evaluates.
-struct Jet {
+/// A function of v = (y_L, y_R, psi) with its gradient and (if H) Hessian (second-order forward differentiation):
+/// the algebra of combine_sides, so that its derivatives are those of the function it evaluates. Without the
+/// Hessian the value and gradient are the same numbers.
+template <bool H>
+using Hessian = std::conditional_t<H, Eigen::Matrix3d, std::monostate>;
+template <bool H>
+Hessian<H> zero_hessian() {
+  if constexpr (H) return Eigen::Matrix3d::Zero();
+  else return {};
+}
+template <bool H>
+struct JetT {
   double f = 0;
   Eigen::Vector3d g = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  [[no_unique_address]] Hessian<H> h = zero_hessian<H>();
 };
-Jet operator+(const Jet& a, const Jet& b) { return {a.f + b.f, a.g + b.g, a.H + b.H}; }
-Jet operator-(const Jet& a, const Jet& b) { return {a.f - b.f, a.g - b.g, a.H - b.H}; }
-Jet operator*(const Jet& a, const Jet& b) {
-  return {a.f * b.f, a.f * b.g + b.f * a.g, a.f * b.H + b.f * a.H + a.g * b.g.transpose() + b.g * a.g.transpose()};
+template <bool H>
+JetT<H> operator+(const JetT<H>& a, const JetT<H>& b) {
+  JetT<H> r{a.f + b.f, a.g + b.g};
+  if constexpr (H) r.h = a.h + b.h;
+  return r;
 }
-Jet inverse(const Jet& a) {
+template <bool H>
+JetT<H> operator-(const JetT<H>& a, const JetT<H>& b) {
+  JetT<H> r{a.f - b.f, a.g - b.g};
+  if constexpr (H) r.h = a.h - b.h;
+  return r;
+}
+template <bool H>
+JetT<H> operator*(const JetT<H>& a, const JetT<H>& b) {
+  JetT<H> r{a.f * b.f, a.f * b.g + b.f * a.g};
+  if constexpr (H) r.h = a.f * b.h + b.f * a.h + a.g * b.g.transpose() + b.g * a.g.transpose();
+  return r;
+}
+template <bool H>
+JetT<H> inverse(const JetT<H>& a) {
   const double i = 1 / a.f;
-  return {i, -i * i * a.g, -i * i * a.H + 2 * i * i * i * a.g * a.g.transpose()};
+  JetT<H> r{i, -i * i * a.g};
+  if constexpr (H) r.h = -i * i * a.h + 2 * i * i * i * a.g * a.g.transpose();
+  return r;
 }
 /// A quantity of the sample of side i: a function of v_i (that sample's y) and of psi.
-Jet side_jet(int i, double f, double f_y, double f_psi = 0, double f_yy = 0, double f_ypsi = 0, double f_psipsi = 0) {
-  Jet j;
+template <bool H>
+JetT<H> side_jet(int i, double f, double f_y, double f_psi = 0, double f_yy = 0, double f_ypsi = 0,
+                 double f_psipsi = 0) {
+  JetT<H> j;
   j.f = f;
   j.g(i) = f_y;
   j.g(2) = f_psi;
-  j.H(i, i) = f_yy;
-  j.H(i, 2) = j.H(2, i) = f_ypsi;
-  j.H(2, 2) = f_psipsi;
+  if constexpr (H) {
+    j.h(i, i) = f_yy;
+    j.h(i, 2) = j.h(2, i) = f_ypsi;
+    j.h(2, 2) = f_psipsi;
+  }
   return j;
 }
+using Jet = JetT<true>;
 void store(const Jet& j, double& f, double f_q[3], double f_qq[3][3]) {
   f = j.f;
   for (int p = 0; p < 3; ++p) {
     f_q[p] = j.g(p);
-    for (int q = 0; q < 3; ++q) f_qq[p][q] = j.H(p, q);
+    for (int q = 0; q < 3; ++q) f_qq[p][q] = j.h(p, q);
   }
+}
+
+// combine_sides' roll: phi = (h_L - h_R)/(a_L + a_R) with h_L = Z_L + a_L Phi_L, h_R = Z_R - a_R Phi_R.
+template <bool H>
+JetT<H> combined_roll(const ConstraintGeometry& L, const ConstraintGeometry& R, JetT<H>* z = nullptr) {
+  const auto ZL = side_jet<H>(0, L.z, L.z_y, L.z_psi, L.z_yy, L.z_ypsi, L.z_psipsi);
+  const auto PL = side_jet<H>(0, L.phi, L.phi_y, L.phi_psi, L.phi_yy, L.phi_ypsi, L.phi_psipsi);
+  const auto ZR = side_jet<H>(1, R.z, R.z_y, R.z_psi, R.z_yy, R.z_ypsi, R.z_psipsi);
+  const auto PR = side_jet<H>(1, R.phi, R.phi_y, R.phi_psi, R.phi_yy, R.phi_ypsi, R.phi_psipsi);
+  const auto aL = side_jet<H>(0, L.wheel[0].axial, L.wheel[0].axial_y);
+  const auto aR = side_jet<H>(1, R.wheel[1].axial, R.wheel[1].axial_y);
+  const auto HL = ZL + aL * PL, HR = ZR - aR * PR;  // each wheel's own contact height (first order in roll)
+  const auto iA = inverse(aL + aR);
+  if (z) *z = (aR * HL + aL * HR) * iA;
+  return (HL - HR) * iA;
 }
 
 }  // namespace
 
 RelativeConstraint combine_sides(const ConstraintGeometry& L, const ConstraintGeometry& R) {
-  const Jet ZL = side_jet(0, L.z, L.z_y, L.z_psi, L.z_yy, L.z_ypsi, L.z_psipsi);
-  const Jet PL = side_jet(0, L.phi, L.phi_y, L.phi_psi, L.phi_yy, L.phi_ypsi, L.phi_psipsi);
-  const Jet ZR = side_jet(1, R.z, R.z_y, R.z_psi, R.z_yy, R.z_ypsi, R.z_psipsi);
-  const Jet PR = side_jet(1, R.phi, R.phi_y, R.phi_psi, R.phi_yy, R.phi_ypsi, R.phi_psipsi);
-  const Jet aL = side_jet(0, L.wheel[0].axial, L.wheel[0].axial_y);
-  const Jet aR = side_jet(1, R.wheel[1].axial, R.wheel[1].axial_y);
-  const Jet HL = ZL + aL * PL, HR = ZR - aR * PR;  // each wheel's own contact height (first order in roll)
-  const Jet iA = inverse(aL + aR);
+  Jet z;
+  const Jet phi = combined_roll<true>(L, R, &z);
   RelativeConstraint r;
-  store((aR * HL + aL * HR) * iA, r.z, r.z_q, r.z_qq);
-  store((HL - HR) * iA, r.phi, r.phi_q, r.phi_qq);
+  store(z, r.z, r.z_q, r.z_qq);
+  store(phi, r.phi, r.phi_q, r.phi_qq);
   r.wheel[0] = L.wheel[0];
   r.wheel[1] = R.wheel[1];
   return r;
@@ -118,18 +159,28 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
     }
     side_sample(i, y[i], y[1 - i], psi, s[i], ellipses);
   };
+  // The iterations combine the roll and its gradient alone; the last, at the solution, the whole constraint.
   auto residual = [&](double phi, double& dG) {
     place(0, phi);
     place(1, phi);
-    c = combine_sides(s[0], s[1]);
+    double roll = 0, roll_q[3];
+    if (ellipses) {
+      c = combine_sides(s[0], s[1]);
+      roll = c.phi;
+      std::copy(c.phi_q, c.phi_q + 3, roll_q);
+    } else {
+      const JetT<false> j = combined_roll<false>(s[0], s[1]);
+      roll = j.f;
+      for (int p = 0; p < 3; ++p) roll_q[p] = j.g(p);
+    }
     dG = 1;
     for (int i = 0; i < 2; ++i)
-      if (i != fixed_side) dG -= c.phi_q[i] * r / (1 + r * s[i].phi_y);
-    return phi - c.phi;
+      if (i != fixed_side) dG -= roll_q[i] * r / (1 + r * s[i].phi_y);
+    return phi - roll;
   };
   side_sample(0, y[0], y[1], psi, s[0], false);
   side_sample(1, y[1], y[0], psi, s[1], false);
-  const core::RootResult roll = core::safeguarded_newton(residual, combine_sides(s[0], s[1]).phi, 1e-4, 1e-14);
+  const core::RootResult roll = core::safeguarded_newton(residual, combined_roll<false>(s[0], s[1]).f, 1e-4, 1e-14);
   double dG = 0;
   converged = true;
   ellipses = true;
