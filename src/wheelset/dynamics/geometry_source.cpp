@@ -141,9 +141,9 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
   // roll then solves G(phi) = phi - phi(y_L(phi), y_R(phi)) = 0. Both scalar solves are safeguarded and converge
   // across the kinks of Phi at contact jumps, where Newton on the coupled pair (y_L, y_R) cycled: with the
   // wheelset at a flange, the other wheel's sample lies beyond that flange's jump on the rigid table.
-  // The iterations read the roll alone (side_roll), then the shape (side_sample without the Hertz ellipses); the
-  // last evaluation, at the solution, the whole samples.
-  bool converged = true, ellipses = false;
+  // The iterations read the roll alone (side_roll), then the shape (side_sample from shape_at); the last
+  // evaluation, at the solution, the whole samples.
+  bool converged = true, whole = false;
   auto place = [&](int i, double phi) {
     if (i != fixed_side) {
       const double target = u[i] + r * phi;
@@ -157,14 +157,14 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
       converged = converged && p.converged;
       y[i] = p.x;
     }
-    side_sample(i, y[i], y[1 - i], psi, s[i], ellipses);
+    side_sample(i, y[i], y[1 - i], psi, s[i], whole);
   };
   // The iterations combine the roll and its gradient alone; the last, at the solution, the whole constraint.
   auto residual = [&](double phi, double& dG) {
     place(0, phi);
     place(1, phi);
     double roll = 0, roll_q[3];
-    if (ellipses) {
+    if (whole) {
       c = combine_sides(s[0], s[1]);
       roll = c.phi;
       std::copy(c.phi_q, c.phi_q + 3, roll_q);
@@ -183,7 +183,7 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
   const core::RootResult roll = core::safeguarded_newton(residual, combined_roll<false>(s[0], s[1]).f, 1e-4, 1e-14);
   double dG = 0;
   converged = true;
-  ellipses = true;
+  whole = true;
   residual(roll.x, dG);
   converged = converged && roll.converged;
   Eigen::Matrix2d Fy;
@@ -274,10 +274,10 @@ bool off_branch(const std::vector<double>& other_jumps, double y, double y_other
 }  // namespace
 
 void GeometrySource::side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& g,
-                                 bool ellipses) const {
+                                 bool whole) const {
   double b = y;
   const bool off = off_branch(jumps(1 - i), y, y_other, b);
-  if (ellipses) at(b, psi, g);
+  if (whole) at(b, psi, g);
   else shape_at(b, psi, g);
   if (!off) return;
   const double d = y - b;

@@ -84,8 +84,9 @@ class GeometrySource {
   virtual ~GeometrySource() = default;
   /// The constraint at lateral displacement y [m] and yaw psi [rad]. Must be cheap and allocation-free.
   virtual void at(double y, double psi, ConstraintGeometry& out) const = 0;
-  /// at() without the wheels' Hertz ellipses (ka, kb 0 or as at()), for the solves that iterate on the shape of the
-  /// constraint (at_relative). The default is at().
+  /// The part of at() the roll iteration of at_relative reads: z and phi with their partial derivatives, and each
+  /// wheel's axial distance with its y-derivative; the rest of the wheels' data as at() or left as they were. The
+  /// default is at().
   virtual void shape_at(double y, double psi, ConstraintGeometry& out) const { at(y, psi, out); }
   /// The roll of at(y, psi) with its first and second y-derivatives, alone. The default evaluates at().
   virtual core::Eval3 roll_at(double y, double psi) const;
@@ -110,8 +111,8 @@ class GeometrySource {
   /// jump between them (taken on y_other's side), with wheel i's contact data continued linearly. Near that jump
   /// the rigid constraint holds the other wheel on the wrong branch: its kinks (and, with yaw, steps of the yaw
   /// terms) are not wheel i's.
-  /// `ellipses` false: from shape_at(), without the Hertz ellipses.
-  void side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& out, bool ellipses = true) const;
+  /// `whole` false: from shape_at(), what at_relative's roll iteration reads.
+  void side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& out, bool whole = true) const;
   /// The roll phi and phi_y of side_sample() alone (from roll_at()).
   core::Eval3 side_roll(int i, double y, double y_other, double psi) const;
   /// Nominal rolling radius r0 [m] (the centred rolling radius).

@@ -63,15 +63,9 @@ TableGeometry::TableGeometry(std::shared_ptr<const geometry::ContactTable> table
   half_spacing_ = 0.5 * (c.wheel[0].contact[0].a + c.wheel[1].contact[0].a);
 }
 
-void TableGeometry::at(double y, double psi, ConstraintGeometry& g) const { sample(y, psi, g, true); }
+namespace {
 
-void TableGeometry::shape_at(double y, double psi, ConstraintGeometry& g) const { sample(y, psi, g, false); }
-
-void TableGeometry::sample(double y, double psi, ConstraintGeometry& g, bool ellipses) const {
-  geometry::ConstraintSample s;
-  const auto p = std::find_if(prepared_.begin(), prepared_.end(), [y](const auto& q) { return q.y == y; });
-  if (p != prepared_.end()) table_->constraint_at(*p, psi, s);
-  else table_->constraint_at(y, psi, s);
+void copy_shape(const geometry::TableShape& s, ConstraintGeometry& g) {
   g.z = s.z;
   g.z_y = s.z_y;
   g.z_yy = s.z_yy;
@@ -84,6 +78,27 @@ void TableGeometry::sample(double y, double psi, ConstraintGeometry& g, bool ell
   g.phi_psi = s.phi_psi;
   g.phi_ypsi = s.phi_ypsi;
   g.phi_psipsi = s.phi_psipsi;
+}
+
+}  // namespace
+
+void TableGeometry::shape_at(double y, double psi, ConstraintGeometry& g) const {
+  geometry::TableShape s;
+  core::Eval3 axial[2];
+  table_->shape_at(y, psi, s, axial);
+  copy_shape(s, g);
+  for (int i = 0; i < 2; ++i) {
+    g.wheel[i].axial = axial[i].f;
+    g.wheel[i].axial_y = axial[i].d1;
+  }
+}
+
+void TableGeometry::at(double y, double psi, ConstraintGeometry& g) const {
+  geometry::ConstraintSample s;
+  const auto p = std::find_if(prepared_.begin(), prepared_.end(), [y](const auto& q) { return q.y == y; });
+  if (p != prepared_.end()) table_->constraint_at(*p, psi, s);
+  else table_->constraint_at(y, psi, s);
+  copy_shape(s, g);
   for (int i = 0; i < 2; ++i) {
     const geometry::ActiveContact& c = s.wheel[static_cast<std::size_t>(i)];
     WheelContact& w = g.wheel[i];
@@ -94,10 +109,6 @@ void TableGeometry::sample(double y, double psi, ConstraintGeometry& g, bool ell
     w.r_y = c.dr_dy;
     w.delta_y = c.ddelta_dy;
     w.flange = s.zone[static_cast<std::size_t>(i)] == geometry::Zone::flange;
-    if (!ellipses) {
-      w.ka = w.kb = 0;
-      continue;
-    }
     const double A = std::max(c.A, 1e-6), B = std::max(c.B, 1e-3 * A);
     const contact::HertzCoefficients k = hertz_->at(std::max(A, B) / std::min(A, B));
     const double cc = std::cbrt(3.0 / (4.0 * E_star_ * (A + B)));

@@ -36,8 +36,6 @@ class TableGeometry final : public GeometrySource {
   // Both sides of every jump (y_j -/+ kJumpSide), where a locked contact holds y: prepared once (ContactTable::
   // prepare), half of a flanging run's queries.
   std::vector<geometry::ContactTable::Prepared> prepared_;
-  // at() with or without the Hertz ellipses.
-  void sample(double y, double psi, ConstraintGeometry& g, bool ellipses) const;
 };
 
 }  // namespace wheelset::dynamics

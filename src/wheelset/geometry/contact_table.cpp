@@ -264,6 +264,19 @@ void ContactTable::shape(const Prepared& p, double psi, TableShape& s) noexcept 
   s.phi_ypsi = p2.d1 * psi;
 }
 
+void ContactTable::shape_at(double y, double psi, TableShape& s, core::Eval3 axial[2]) const noexcept {
+  if (branches_.empty()) return;
+  const Prepared p = locate(y);
+  s.y = y;
+  shape(p, psi, s);
+  const TablePoint& p0 = branches_[p.branch][p.k];
+  const TablePoint& p1 = branches_[p.branch][p.k + 1];
+  for (int i = 0; i < 2; ++i) {
+    const ContactPoint &a = p0.wheel[i].contact[0], &b = p1.wheel[i].contact[0];
+    axial[i] = core::hermite3(p.y_clamped, p0.y, p1.y, a.a, a.da_dy, b.a, b.da_dy);  // as active_terms()
+  }
+}
+
 core::Eval3 ContactTable::roll_at(double y, double psi) const noexcept {
   if (branches_.empty()) return {};
   const Prepared p = find(y);

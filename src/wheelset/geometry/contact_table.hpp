@@ -197,6 +197,8 @@ class ContactTable {
   /// The roll phi and its y-derivatives at (y, psi) alone (at()'s numbers, bit for bit): what the solves of the
   /// flexible rails' constraint iterate on.
   core::Eval3 roll_at(double y, double psi) const noexcept;
+  /// The shape (z, phi and their partials) and each wheel's axial distance a with da/dy, alone (at()'s numbers).
+  void shape_at(double y, double psi, TableShape& s, core::Eval3 axial[2]) const noexcept;
 
   double y_min() const { return y_min_; }
   double y_max() const { return y_max_; }
