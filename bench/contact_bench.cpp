@@ -19,11 +19,16 @@ void BM_Hertz(benchmark::State& state) {
 }
 BENCHMARK(BM_Hertz);
 
-// The Hertz coefficient table every rigid-rail geometry builds (4096 exact inversions).
+// The Hertz coefficient table filled on demand: up to ratio 50 (the wheel-rail contacts' range, what a run reads)
+// and the whole of it (4096 exact inversions).
 void BM_HertzCoefficientTable(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(HertzCoefficientTable());
+  const double top = static_cast<double>(state.range(0));
+  for (auto _ : state) {
+    const HertzCoefficientTable t;
+    for (double ratio = 1; ratio < top; ratio *= 1.01) benchmark::DoNotOptimize(t.at(ratio));
+  }
 }
-BENCHMARK(BM_HertzCoefficientTable)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HertzCoefficientTable)->Arg(50)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 void BM_KalkerCoefficients(benchmark::State& state) {
   double g = 0.73;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <thread>
+#include <vector>
 
 #include "test_util.hpp"
 #include "wheelset/core/error.hpp"
@@ -78,6 +80,31 @@ TEST(Hertz, TabulatedCoefficientsMatchTheExactInversion) {
     EXPECT_TRUE(near_rel(fast.m, exact.m, 1e-6)) << ratio;
     EXPECT_TRUE(near_rel(fast.n, exact.n, 1e-6)) << ratio;
   }
+}
+
+TEST(Hertz, TableFilledOnDemandGivesTheSameNumbersInAnyOrderAndFromThreads) {
+  // The table's chunks are filled when first read: whatever the order of the reads, and from several threads at
+  // once, every coefficient is the same number.
+  std::vector<double> ratios;
+  for (double r = 1; r < 2e4; r *= 1.013) ratios.push_back(r);
+  const HertzCoefficientTable ascending, descending, threaded;
+  std::vector<HertzCoefficients> a, d(ratios.size()), t1(ratios.size()), t2(ratios.size());
+  for (double r : ratios) a.push_back(ascending.at(r));
+  for (std::size_t i = ratios.size(); i-- > 0;) d[i] = descending.at(ratios[i]);
+  std::thread first([&] {
+    for (std::size_t i = 0; i < ratios.size(); ++i) t1[i] = threaded.at(ratios[i]);
+  });
+  std::thread second([&] {
+    for (std::size_t i = ratios.size(); i-- > 0;) t2[i] = threaded.at(ratios[i]);
+  });
+  first.join();
+  second.join();
+  for (std::size_t i = 0; i < ratios.size(); ++i)
+    for (const auto* other : {&d[i], &t1[i], &t2[i]}) {
+      ASSERT_EQ(a[i].m, other->m) << ratios[i];
+      ASSERT_EQ(a[i].n, other->n) << ratios[i];
+      ASSERT_EQ(a[i].K, other->K) << ratios[i];
+    }
 }
 
 TEST(Hertz, ZeroLoadGivesAZeroPatchNotNaN) {

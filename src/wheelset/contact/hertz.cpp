@@ -90,12 +90,21 @@ HertzCoefficientTable::HertzCoefficientTable(double max_ratio, int points) {
   m_.resize(static_cast<std::size_t>(points));
   n_.resize(static_cast<std::size_t>(points));
   K_.resize(static_cast<std::size_t>(points));
-  for (int i = 0; i < points; ++i) {
-    const HertzCoefficients c = hertz_coefficients(std::exp(i * step_));
-    m_[static_cast<std::size_t>(i)] = c.m;
-    n_[static_cast<std::size_t>(i)] = c.n;
-    K_[static_cast<std::size_t>(i)] = c.K;
+  const std::size_t chunks = (m_.size() + kChunk - 1) / kChunk;
+  ready_ = std::make_unique<std::atomic<bool>[]>(chunks);
+  for (std::size_t c = 0; c < chunks; ++c) ready_[c].store(false, std::memory_order_relaxed);
+}
+
+void HertzCoefficientTable::build(std::size_t chunk) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (ready_[chunk].load(std::memory_order_relaxed)) return;  // filled by another thread meanwhile
+  for (std::size_t i = chunk * kChunk; i < std::min(m_.size(), (chunk + 1) * kChunk); ++i) {
+    const HertzCoefficients c = hertz_coefficients(std::exp(static_cast<double>(i) * step_));
+    m_[i] = c.m;
+    n_[i] = c.n;
+    K_[i] = c.K;
   }
+  ready_[chunk].store(true, std::memory_order_release);
 }
 
 const HertzCoefficientTable& HertzCoefficientTable::shared() {

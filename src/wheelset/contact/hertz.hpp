@@ -11,8 +11,11 @@
 // The major semi-axis lies along the direction of the smaller relative curvature.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "wheelset/contact/elastic.hpp"
@@ -59,17 +62,23 @@ HertzCoefficients hertz_coefficients(double curvature_ratio);
 
 /// hertz_coefficients() tabulated in ln(ratio) for use inside right-hand sides (the exact inversion iterates).
 /// Linear interpolation on 4096 points up to max_ratio: relative error below 1e-6 (tests/contact/hertz_test.cpp).
-/// Built in about 2 ms (Newton's method on the arithmetic-geometric mean, see hertz.cpp).
+/// Filled on demand in chunks of 64 points (thread-safe): a run reads a few of them (wheel-rail contacts have
+/// ratios of about 1 to 50), and the whole table took 2 ms, half of a warm start (Newton's method on the
+/// arithmetic-geometric mean, see hertz.cpp). Each point is the same number whenever its chunk is filled.
 class HertzCoefficientTable {
  public:
   explicit HertzCoefficientTable(double max_ratio = 1e4, int points = 4096);
-  /// The default table, built once per process (every model shares it: it depends on nothing else).
+  HertzCoefficientTable(const HertzCoefficientTable&) = delete;
+  HertzCoefficientTable& operator=(const HertzCoefficientTable&) = delete;
+  /// The default table, shared by every model in the process (it depends on nothing else).
   static const HertzCoefficientTable& shared();
   /// Coefficients for curvature ratio >= 1 (clamped to max_ratio). Inline: called in every model evaluation,
   /// where e is often not needed.
   HertzCoefficients at(double ratio) const {
     const double t = std::clamp(std::log(std::max(ratio, 1.0)), 0.0, max_ln_) / step_;
     const auto i = std::min(static_cast<std::size_t>(t), m_.size() - 2);
+    fill(i / kChunk);
+    fill((i + 1) / kChunk);
     const double w = t - static_cast<double>(i);
     HertzCoefficients c;
     c.m = (1 - w) * m_[i] + w * m_[i + 1];
@@ -80,8 +89,16 @@ class HertzCoefficientTable {
   }
 
  private:
+  static constexpr std::size_t kChunk = 64;
+  void fill(std::size_t chunk) const {
+    if (!ready_[chunk].load(std::memory_order_acquire)) build(chunk);
+  }
+  void build(std::size_t chunk) const;  // computes the chunk's points under the mutex, then sets its flag
   double step_ = 0, max_ln_ = 0;
-  std::vector<double> m_, n_, K_;
+  // Written once per chunk (under mutex_, before the chunk's flag is set), read after the flag.
+  mutable std::vector<double> m_, n_, K_;
+  std::unique_ptr<std::atomic<bool>[]> ready_;
+  mutable std::mutex mutex_;
 };
 
 /// The classical auxiliary angle theta [rad], cos(theta) = |B - A| / (A + B), as used by printed m, n tables.
