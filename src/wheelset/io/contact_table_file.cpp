@@ -12,6 +12,7 @@
 #include "wheelset/core/atomic_file.hpp"
 #include "wheelset/core/error.hpp"
 #include "wheelset/io/annotated_text.hpp"
+#include "wheelset/io/csv_number.hpp"
 
 namespace wheelset::io {
 
@@ -102,7 +103,11 @@ double* side_field(ContactPoint& c, std::size_t k) {
   }
 }
 
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.12g}", v) : std::string(); }
+std::string num(double v) {  // {:.12g}, or empty
+  std::string s;
+  if (std::isfinite(v)) append_g(s, v, 12);
+  return s;
+}
 
 }  // namespace
 
