@@ -1,6 +1,9 @@
 #include "wheelset/io/table_cache.hpp"
 
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #include <fmt/format.h>
 #include <sys/stat.h>
 
@@ -8,6 +11,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <cstdio>
 #include <system_error>
@@ -168,21 +172,17 @@ fs::path TableCache::path_of(const std::string& key) const {
 std::optional<CachedGeometry> TableCache::load(const std::string& key) const {
   if (!enabled()) return std::nullopt;
   const fs::path path = path_of(key);
-  // Read into an uninitialised buffer (a string's resize would first clear the 0.7 MB).
-  std::unique_ptr<char[]> buffer;
-  std::size_t bytes = 0;
-  {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) return std::nullopt;
-    std::error_code ec;
-    const auto size = fs::file_size(path, ec);
-    if (!ec) {
-      buffer.reset(new char[size]);
-      bytes = std::fread(buffer.get(), 1, size, f) == size ? size : 0;  // (a short read: reported as ending early)
-    }
-    std::fclose(f);
-  }
-  const std::string_view data(buffer.get(), bytes);
+  // Mapped, not read: the 0.7 MB come from the page cache without a copy into fresh memory (each fresh page of a
+  // short process is a page fault; reading, then freeing, the buffer was a tenth of a warm start).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct stat st {};
+  const std::size_t bytes = ::fstat(fd, &st) == 0 && st.st_size > 0 ? static_cast<std::size_t>(st.st_size) : 0;
+  void* mapped = bytes > 0 ? ::mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0) : MAP_FAILED;
+  ::close(fd);
+  const std::unique_ptr<void, std::function<void(void*)>> mapping(
+      mapped == MAP_FAILED ? nullptr : mapped, [bytes](void* m) { ::munmap(m, bytes); });
+  const std::string_view data(static_cast<const char*>(mapping.get()), mapping ? bytes : 0);
   try {
     Reader header(data);
     if (std::memcmp(header.take(sizeof kMagic), kMagic, sizeof kMagic) != 0)
