@@ -1,6 +1,6 @@
 // Output and start-up benchmarks: a CSV number at 9 significant digits (fmt's and std::to_chars's precision
-// formatting against io::append_g, which the time series uses: io/csv_number.hpp), and loading the paper's contact table from the cache on disk (io/table_cache.hpp)
-// against building it.
+// formatting against io::append_g, which the time series uses: io/csv_number.hpp), and loading the paper's contact
+// table from the cache on disk (io/table_cache.hpp) against building it.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 

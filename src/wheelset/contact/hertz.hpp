@@ -63,8 +63,8 @@ HertzCoefficients hertz_coefficients(double curvature_ratio);
 /// hertz_coefficients() tabulated in ln(ratio) for use inside right-hand sides (the exact inversion iterates).
 /// Linear interpolation on 4096 points up to max_ratio: relative error below 1e-6 (tests/contact/hertz_test.cpp).
 /// Filled on demand in chunks of 64 points (thread-safe): a run reads a few of them (wheel-rail contacts have
-/// ratios of about 1 to 50), and the whole table took 2 ms, half of a warm start (Newton's method on the
-/// arithmetic-geometric mean, see hertz.cpp). Each point is the same number whenever its chunk is filled.
+/// ratios of about 1 to 50), and the whole table took 2 ms, 40 % of a warm start's instructions (Newton's method on
+/// the arithmetic-geometric mean, see hertz.cpp). Each point is the same number whenever its chunk is filled.
 class HertzCoefficientTable {
  public:
   explicit HertzCoefficientTable(double max_ratio = 1e4, int points = 4096);

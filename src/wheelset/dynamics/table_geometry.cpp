@@ -47,12 +47,9 @@ TableGeometry::TableGeometry(std::shared_ptr<const geometry::ContactTable> table
     const double s = side == 0 ? 1.0 : -1.0, limit = side == 0 ? limits_.climb_left : limits_.climb_right;
     const double step = s * 1e-6;
     double y = e.max_contact_angle_y;
-    geometry::ConstraintSample c;
-    auto delta_at = [&](double yy) {
-      table_->constraint_at(yy, 0.0, c);
-      return c.wheel[static_cast<std::size_t>(side)].delta;
-    };
-    while (s * (y + step) < s * limit && delta_at(y + step) >= e.max_contact_angle - 1e-4) y += step;
+    while (s * (y + step) < s * limit &&
+           table_->at(y + step).wheel[static_cast<std::size_t>(side)].contact[0].delta >= e.max_contact_angle - 1e-4)
+      y += step;
     (side == 0 ? limits_.flange_climb_left : limits_.flange_climb_right) = y;
   }
   for (int side = 0; side < 2; ++side) {

@@ -173,7 +173,8 @@ std::optional<CachedGeometry> TableCache::load(const std::string& key) const {
   if (!enabled()) return std::nullopt;
   const fs::path path = path_of(key);
   // Mapped, not read: the 0.7 MB come from the page cache without a copy into fresh memory (each fresh page of a
-  // short process is a page fault; reading, then freeing, the buffer was a tenth of a warm start).
+  // short process is a page fault: 699 against 522 for a 1 ms run). Entries are replaced by a rename, never
+  // truncated in place, so a mapped file stays whole.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return std::nullopt;
   struct stat st {};
