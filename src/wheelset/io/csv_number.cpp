@@ -61,8 +61,9 @@ void append_g(std::string& out, double v, int digits) {
     ++x;
   }
   // The digits, two at a time in 32-bit arithmetic (a 64-bit division by 10 for each digit was the slow part),
-  // written backwards from d + digits.
-  char d[16];
+  // written backwards from d + digits. d and o are padded so that every copy below moves a fixed 16 bytes (inlined
+  // moves instead of calls), of which only the first ones count.
+  char d[32] = {};
   char* end = d + digits;
   auto two = [&](std::uint32_t u) {  // the last two digits of u
     end -= 2;
@@ -79,36 +80,42 @@ void append_g(std::string& out, double v, int digits) {
   if (end > d) *--end = static_cast<char>('0' + high);
   int k = digits;
   while (k > 1 && d[k - 1] == '0') --k;  // %g drops trailing zeros
-  char o[40];
-  int m = 0;
-  if (v < 0) o[m++] = '-';
+  char o[64];
+  char* p = o;
+  if (v < 0) *p++ = '-';
   if (x >= -4 && x < digits) {  // fixed
-    if (x < 0) {
-      o[m++] = '0';
-      o[m++] = '.';
-      for (int i = 0; i < -x - 1; ++i) o[m++] = '0';
-      for (int i = 0; i < k; ++i) o[m++] = d[i];
-    } else {
-      for (int i = 0; i <= x; ++i) o[m++] = i < k ? d[i] : '0';
-      if (k > x + 1) {
-        o[m++] = '.';
-        for (int i = x + 1; i < k; ++i) o[m++] = d[i];
-      }
+    if (x < 0) {  // "0." and -x - 1 zeros, then the digits
+      static constexpr char kZeros[8] = "0.00000";
+      std::memcpy(p, kZeros, 8);
+      p += 1 - x;
+      std::memcpy(p, d, 16);
+      p += k;
+    } else if (k > x + 1) {  // x + 1 digits, the point, the rest
+      std::memcpy(p, d, 16);
+      p += x + 1;
+      *p++ = '.';
+      std::memcpy(p, d + x + 1, 16);
+      p += k - x - 1;
+    } else {  // an integer: the digits, then zeros up to x + 1 of them
+      std::memcpy(p, d, 16);
+      std::memset(p + k, '0', 16);
+      p += x + 1;
     }
   } else {  // scientific, an exponent of at least two digits
-    o[m++] = d[0];
+    *p++ = d[0];
     if (k > 1) {
-      o[m++] = '.';
-      for (int i = 1; i < k; ++i) o[m++] = d[i];
+      *p++ = '.';
+      std::memcpy(p, d + 1, 16);
+      p += k - 1;
     }
-    o[m++] = 'e';
-    o[m++] = x < 0 ? '-' : '+';
+    *p++ = 'e';
+    *p++ = x < 0 ? '-' : '+';
     const int ax = x < 0 ? -x : x;
-    if (ax >= 100) o[m++] = static_cast<char>('0' + ax / 100);
-    o[m++] = static_cast<char>('0' + ax / 10 % 10);
-    o[m++] = static_cast<char>('0' + ax % 10);
+    if (ax >= 100) *p++ = static_cast<char>('0' + ax / 100);
+    std::memcpy(p, kPairs + 2 * (ax % 100), 2);
+    p += 2;
   }
-  out.append(o, static_cast<std::size_t>(m));
+  out.append(o, static_cast<std::size_t>(p - o));
 }
 
 }  // namespace wheelset::io

@@ -1,9 +1,9 @@
 #pragma once
 // Numbers in the CSV outputs: `digits` significant digits, exactly as printf's %.<digits>g (and fmt's {:.<digits>g})
 // writes them. A 10 s run's time series and criteria hold ~300,000 numbers; std::to_chars with a precision (libstdc++'s
-// Ryu printf) took 28 % of such a run's instructions, so append_g takes the shortest round-trip digits instead
-// (Ryu's shortest, several times quicker) and rounds them, which gives the same digits as %.Ng in every case but
-// one, handed to the precision formatter (csv_number.cpp says why).
+// Ryu printf) took 28 % of such a run's instructions, so append_g scales the number by an exact power of ten, rounds
+// it to an integer once and writes its digits, handing the cases where that rounding could differ from printf's
+// (near-ties, exact ties, extreme exponents) to the precision formatter (csv_number.cpp says why this is exact).
 
 #include <string>
 
