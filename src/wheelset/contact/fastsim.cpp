@@ -6,13 +6,19 @@
 #include <cmath>
 #include <numbers>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "wheelset/core/error.hpp"
 
 namespace wheelset::contact {
 
 namespace {
 constexpr int max_cells = 10000;
-constexpr int kLanes = 4;  // strips marched together (march())
+// Strips marched together (march_block): the default 20 strips in two blocks, five SSE2 registers of two lanes.
+// At 20 x 20, 4, 6, 8, 12 and 16 lanes were slower (fewer chains to overlap, or registers spilled).
+constexpr int kLanes = 10;
 }  // namespace
 
 void validate(const FastsimOptions& o) {
@@ -88,47 +94,104 @@ CreepForce Fastsim::evaluate(const Creepage& s, const ContactInput& c) const {
 
 namespace {
 
-// Strips are marched in blocks of kLanes independent lanes, element by element, on the precomputed grid, so that
-// the loop-carried chains of different strips overlap in the pipeline. Lanes past the last strip have zero length
-// and zero bound, and contribute nothing.
+// One block of kLanes strips marched element by element on the precomputed grid (gx, gb: kLanes values per
+// element), the loop-carried chains of its strips side by side; adds each strip's sums of p_x, p_y and the moment
+// arm to sx, sy, sm. The vector version computes the slip projection's factor g/|p| for both lanes of a register
+// when either slips and keeps it only where |p| exceeds the bound (f = 1 elsewhere); the scalar version computes
+// it lane by lane. Both do the same operations in the same order on each lane (IEEE sqrt and division are
+// correctly rounded), so they give the same bits.
+struct Block {
+  double y[kLanes], dx[kLanes], rate_x[kLanes];
+  double sx[kLanes] = {}, sy[kLanes] = {}, sm[kLanes] = {};
+};
+
+#if defined(__SSE2__)
+// SSE2 (every x86-64): two lanes per register. The march is bound by the latency of the square root and the
+// division in the slip area, which five registers of chains overlap (bench/README.md, session 12).
+void march_block(Block& B, const double* gx, const double* gb, int nx, double a, double gmax, double uy,
+                 double uphi) {
+  constexpr int R = kLanes / 2;  // registers
+  const __m128d va = _mm_set1_pd(a), vg = _mm_set1_pd(gmax), vuy = _mm_set1_pd(uy), vuphi = _mm_set1_pd(uphi),
+                half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0);
+  __m128d y[R], dx[R], rx[R], px[R], py[R], sx[R], sy[R], sm[R];
+  for (int r = 0; r < R; ++r) {
+    y[r] = _mm_loadu_pd(B.y + 2 * r);
+    dx[r] = _mm_loadu_pd(B.dx + 2 * r);
+    rx[r] = _mm_loadu_pd(B.rate_x + 2 * r);
+    px[r] = py[r] = sx[r] = sy[r] = sm[r] = _mm_setzero_pd();
+  }
+  for (int k = 0; k < nx; ++k, gx += kLanes, gb += kLanes) {
+    const __m128d step = _mm_set1_pd(k == 0 ? 0.5 : 1.0);  // from the leading edge: half an element
+    for (int r = 0; r < R; ++r) {
+      const __m128d x = _mm_mul_pd(va, _mm_loadu_pd(gx + 2 * r));
+      const __m128d h = _mm_mul_pd(step, dx[r]);
+      px[r] = _mm_sub_pd(px[r], _mm_mul_pd(h, rx[r]));
+      py[r] = _mm_sub_pd(py[r], _mm_mul_pd(h, _mm_add_pd(vuy, _mm_mul_pd(vuphi, _mm_add_pd(x, _mm_mul_pd(half, h))))));
+      const __m128d g = _mm_mul_pd(vg, _mm_loadu_pd(gb + 2 * r));
+      const __m128d m2 = _mm_add_pd(_mm_mul_pd(px[r], px[r]), _mm_mul_pd(py[r], py[r]));
+      const __m128d slip = _mm_cmpgt_pd(m2, _mm_mul_pd(g, g));
+      if (_mm_movemask_pd(slip) != 0) {
+        const __m128d q = _mm_div_pd(g, _mm_sqrt_pd(m2));  // used only where slipping (elsewhere it may be 0/0)
+        const __m128d f = _mm_or_pd(_mm_and_pd(slip, q), _mm_andnot_pd(slip, one));
+        px[r] = _mm_mul_pd(px[r], f);
+        py[r] = _mm_mul_pd(py[r], f);
+      }
+      sx[r] = _mm_add_pd(sx[r], px[r]);
+      sy[r] = _mm_add_pd(sy[r], py[r]);
+      sm[r] = _mm_add_pd(sm[r], _mm_sub_pd(_mm_mul_pd(x, py[r]), _mm_mul_pd(y[r], px[r])));
+    }
+  }
+  for (int r = 0; r < R; ++r) {
+    _mm_storeu_pd(B.sx + 2 * r, sx[r]);
+    _mm_storeu_pd(B.sy + 2 * r, sy[r]);
+    _mm_storeu_pd(B.sm + 2 * r, sm[r]);
+  }
+}
+#else
+void march_block(Block& B, const double* gx, const double* gb, int nx, double a, double gmax, double uy,
+                 double uphi) {
+  double px[kLanes] = {}, py[kLanes] = {};
+  for (int k = 0; k < nx; ++k, gx += kLanes, gb += kLanes) {
+    const double step = k == 0 ? 0.5 : 1.0;  // from the leading edge: half an element
+    for (int l = 0; l < kLanes; ++l) {
+      const double x = a * gx[l];
+      const double h = step * B.dx[l];
+      px[l] -= h * B.rate_x[l];
+      py[l] -= h * (uy + uphi * (x + 0.5 * h));
+      const double g = gmax * gb[l];
+      const double m2 = px[l] * px[l] + py[l] * py[l];
+      const double f = m2 > g * g ? g / std::sqrt(m2) : 1.0;  // slip: scale back onto the bound
+      px[l] *= f;
+      py[l] *= f;
+      B.sx[l] += px[l];
+      B.sy[l] += py[l];
+      B.sm[l] += x * py[l] - B.y[l] * px[l];
+    }
+  }
+}
+#endif
+
+// Strips are marched in blocks of kLanes independent lanes (march_block). Lanes past the last strip have zero
+// length and zero bound, and contribute nothing.
 CreepForce march(const std::vector<double>& strip_y, const std::vector<double>& strip_half, const double* grid_x,
                  const double* grid_bound, int nx, double a, double b, double gmax, double ux, double uy, double uphi) {
   const int ny = static_cast<int>(strip_y.size());
   double Fx = 0.0, Fy = 0.0, Mz = 0.0;
   for (int j0 = 0; j0 < ny; j0 += kLanes) {
-    double y[kLanes], dx[kLanes], rate_x[kLanes];
-    double px[kLanes], py[kLanes], sx[kLanes], sy[kLanes], sm[kLanes];
+    Block B;
     for (int l = 0; l < kLanes; ++l) {
       const int j = j0 + l;
       const bool live = j < ny;
-      y[l] = b * (live ? strip_y[static_cast<std::size_t>(j)] : 0.0);
-      dx[l] = 2.0 * a * (live ? strip_half[static_cast<std::size_t>(j)] : 0.0) / nx;
-      rate_x[l] = ux - uphi * y[l];  // d p_x / d(-x), constant along the strip
-      px[l] = py[l] = sx[l] = sy[l] = sm[l] = 0.0;
+      B.y[l] = b * (live ? strip_y[static_cast<std::size_t>(j)] : 0.0);
+      B.dx[l] = 2.0 * a * (live ? strip_half[static_cast<std::size_t>(j)] : 0.0) / nx;
+      B.rate_x[l] = ux - uphi * B.y[l];  // d p_x / d(-x), constant along the strip
     }
-    const double* gx = grid_x + static_cast<std::size_t>(j0) * static_cast<std::size_t>(nx);
-    const double* gb = grid_bound + static_cast<std::size_t>(j0) * static_cast<std::size_t>(nx);
-    for (int k = 0; k < nx; ++k, gx += kLanes, gb += kLanes) {
-      const double step = k == 0 ? 0.5 : 1.0;  // from the leading edge: half an element
-      for (int l = 0; l < kLanes; ++l) {
-        const double x = a * gx[l];
-        const double h = step * dx[l];
-        px[l] -= h * rate_x[l];
-        py[l] -= h * (uy + uphi * (x + 0.5 * h));
-        const double g = gmax * gb[l];
-        const double m2 = px[l] * px[l] + py[l] * py[l];
-        const double f = m2 > g * g ? g / std::sqrt(m2) : 1.0;  // slip: scale back onto the bound
-        px[l] *= f;
-        py[l] *= f;
-        sx[l] += px[l];
-        sy[l] += py[l];
-        sm[l] += x * py[l] - y[l] * px[l];
-      }
-    }
+    const std::size_t at = static_cast<std::size_t>(j0) * static_cast<std::size_t>(nx);
+    march_block(B, grid_x + at, grid_bound + at, nx, a, gmax, uy, uphi);
     for (int l = 0; l < kLanes; ++l) {
-      Fx += sx[l] * dx[l];
-      Fy += sy[l] * dx[l];
-      Mz += sm[l] * dx[l];
+      Fx += B.sx[l] * B.dx[l];
+      Fy += B.sy[l] * B.dx[l];
+      Mz += B.sm[l] * B.dx[l];
     }
   }
   const double dy = 2.0 * b / ny;

@@ -37,8 +37,8 @@
 // flexibility; the first step from the leading edge is half an element, which makes the adhesion area exact;
 // the pressure is normalised on the grid; the elliptic bound is an option (CONTACT's "B = 2").
 //
-// Cost: O(ny nx) per evaluation (about 1.8-2.5 us at 20 x 20 on the development machine), no allocation: the
-// strip table is built once by the constructor.
+// Cost: O(ny nx) per evaluation (about 0.7 us at 20 x 20 on the development machine, docs/creep_laws.md §4), no
+// allocation: the strip table and the grid are built once by the constructor.
 
 #include <vector>
 
