@@ -5,9 +5,9 @@
 #include <atomic>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "commands.hpp"
+#include "parallel.hpp"
 #include "ranges.hpp"
 #include "wheelset/analysis/limit_cycle.hpp"
 #include "wheelset/core/error.hpp"
@@ -44,29 +44,22 @@ void run(const LimitCycleCliOptions& o) {
   for (double v : speeds)
     for (double y0 : y0s) jobs.push_back({v, y0, {}});
   // Models are built per job (cheap: the geometry is shared and read-only).
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> done{0};
   std::mutex io_mutex;
   const bool tty = ::isatty(2) != 0;
   std::exception_ptr error;
-  auto worker = [&] {
-    for (std::size_t i; (i = next++) < jobs.size();) {
-      try {
-        jobs[i].result = io::limit_cycle_run(c, jobs[i].speed, jobs[i].y0, o.distance);
-      } catch (...) {
-        std::lock_guard lock(io_mutex);
-        if (!error) error = std::current_exception();
-      }
+  try {
+    parallel_for(jobs.size(), job_threads(o.jobs), [&](std::size_t i) {
+      jobs[i].result = io::limit_cycle_run(c, jobs[i].speed, jobs[i].y0, o.distance);
       const std::size_t d = ++done;
       if (tty) {
-        std::lock_guard lock(io_mutex);
+        const std::lock_guard lock(io_mutex);
         fmt::print(stderr, "\rlimit-cycle: {}/{} runs done", d, jobs.size());
       }
-    }
-  };
-  const unsigned n = o.jobs > 0 ? static_cast<unsigned>(o.jobs) : std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned k = 0; k < std::min<std::size_t>(n, jobs.size()); ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+    });
+  } catch (...) {
+    error = std::current_exception();
+  }
   if (tty) fmt::print(stderr, "\n");
   if (error) std::rethrow_exception(error);
 

@@ -1,8 +1,6 @@
-// wheelset sweep: runs of a case over the cartesian product of varied keys, in parallel (oneTBB), resumable and
+// wheelset sweep: runs of a case over the cartesian product of varied keys, in parallel (--jobs), resumable and
 // shardable (docs/sweeps.md).
 #include <fmt/format.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <atomic>
 #include <chrono>
@@ -12,10 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
+#include "parallel.hpp"
 #include "ranges.hpp"
 #include "wheelset/core/atomic_file.hpp"
 #include "wheelset/core/interrupt.hpp"
@@ -153,15 +151,14 @@ void run(const SweepOptions& o) {
       else
         pending.push_back(&p);
     }
-  const unsigned jobs = o.jobs > 0 ? static_cast<unsigned>(o.jobs) : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned jobs = job_threads(o.jobs);
   const auto t0 = std::chrono::steady_clock::now();
   std::atomic<int> done{0}, failed{0};
   std::mutex print;
   if (!pending.empty()) {
     fmt::print(stderr, "sweep: {} points to run ({} already done, shard {}/{}, {} jobs)\n", pending.size(), skipped,
                shard, shards, jobs);
-    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, jobs);
-    tbb::parallel_for(std::size_t{0}, pending.size(), [&](std::size_t i) {
+    parallel_for(pending.size(), jobs, [&](std::size_t i) {
       if (core::stop_signal()) return;  // interrupted: the points not begun stay to run (a resume runs them)
       nlohmann::json& row = rows[static_cast<std::size_t>(pending[i]->index)];
       row = io::run_point(o.case_file, o.set, *pending[i]);
