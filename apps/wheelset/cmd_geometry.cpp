@@ -55,6 +55,7 @@ struct GeometryOptions {
   double e = 1.5;
   std::string out = "results/geometry";
   bool json = false, plot = false;
+  std::vector<std::string> setup_flags_given;  // profile, radius, gauge and inclination flags on the command line
 };
 
 
@@ -115,6 +116,15 @@ Setup case_setup(const GeometryOptions& o) {
   io::ProfileLookup lookup;
   lookup.wheel_file = read_options(o.wheel_file, profile::ProfileKind::wheel);
   lookup.rail_file = read_options(o.rail_file, profile::ProfileKind::rail);
+  // The case file describes the profiles, radii, gauge and inclination (its defaults where it is silent): a flag for
+  // one of them would change nothing, so it is refused rather than ignored.
+  if (!o.setup_flags_given.empty()) {
+    std::string key = o.setup_flags_given.front().substr(2);
+    std::replace(key.begin(), key.end(), '-', '_');
+    throw InputError(fmt::format("{}: with --case the set-up comes from {}'s [geometry] section (give it as --set "
+                                 "geometry.{}=VALUE)",
+                                 o.setup_flags_given.front(), o.case_file, key));
+  }
   io::GeometryDescription d = io::read_geometry_description(s, lookup);
   if (!d.table.empty())
     throw InputError(fmt::format("{}: [geometry] gives a table file; 'wheelset geometry' computes tables from "
@@ -373,7 +383,15 @@ void register_geometry(CLI::App& app) {
   c->add_option("--out", o->out, "output directory (default results/geometry)");
   c->add_flag("--json", o->json, "print the summary as one JSON object (SI units)");
   c->add_flag("--plot", o->plot, "also draw the figures (PNG) with the Python module wheelset_py.plot_geometry");
-  c->callback([o] { run(*o); });
+  std::vector<CLI::Option*> setup_flags;
+  for (const char* name : {"--wheel", "--wheel-left", "--wheel-right", "--rail", "--rail-left", "--rail-right", "--r0",
+                           "--r0-left", "--r0-right", "--gauge", "--gauge-depth", "--inclination"})
+    setup_flags.push_back(c->get_option(name));
+  c->callback([o, setup_flags] {
+    for (const CLI::Option* f : setup_flags)
+      if (f->count() > 0) o->setup_flags_given.push_back(f->get_name());
+    run(*o);
+  });
 }
 
 }  // namespace wheelset::cli

@@ -89,10 +89,18 @@ TEST(CliGeometryCase, CommandLineValuesApplyWhereTheSectionIsSilent) {
   EXPECT_EQ(a.r.code, 2);
   EXPECT_NE(a.r.err.find("--flange-angle-threshold 0.6: the case file sets geometry.flange_angle_threshold"),
             std::string::npos) << a.r.err;
-  a = geometry_case("cli_geometry_case_gauge", kCone + "flange_angle_threshold = 0.7\n", "--gauge 1.5");
+  // The profile, radius, gauge and inclination flags: the case file describes those (its defaults where silent),
+  // so they are refused too, with the --set that would do it.
+  a = geometry_case("cli_geometry_case_gauge", kCone, "--gauge 1.5");
+  EXPECT_EQ(a.r.code, 2);
+  EXPECT_NE(a.r.err.find("--gauge: with --case the set-up comes from"), std::string::npos) << a.r.err;
+  EXPECT_NE(a.r.err.find("--set geometry.gauge=VALUE"), std::string::npos) << a.r.err;
+  a = geometry_case("cli_geometry_case_wheel", kCone, "--wheel-left s1002");
+  EXPECT_EQ(a.r.code, 2);
+  EXPECT_NE(a.r.err.find("--set geometry.wheel_left=VALUE"), std::string::npos) << a.r.err;
+  a = geometry_case("cli_geometry_case_gauge_set", kCone, "--set geometry.gauge=1.44");
   ASSERT_EQ(a.r.code, 0) << a.r.err;
-  EXPECT_DOUBLE_EQ(a.j["flange_angle_threshold"].get<double>(), 0.7);
-  EXPECT_DOUBLE_EQ(a.j["gauge"].get<double>(), 1.4351);  // a flag with a default: the case file's (docs/cli.md)
+  EXPECT_DOUBLE_EQ(a.j["gauge"].get<double>(), 1.44);
   a = geometry_case("cli_geometry_case_mixed", kCone + "flange_clearance = 0.008\n", "--flange-back-spacing 1.36");
   EXPECT_EQ(a.r.code, 2);
   EXPECT_NE(a.r.err.find("give either --flange-clearance or --flange-back-spacing, not both"), std::string::npos)
