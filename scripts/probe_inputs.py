@@ -86,7 +86,7 @@ PROBES = [
                                             "--out", "{out}"], 2, "--step must be in [1e-06, 0.001] m"),
     ("geometry --step beside a case that sets it", ["geometry", "--case", CG, "--set", "geometry.step=1e-4", "--step",
                                                     "2e-4", "--out", "{out}"], 2, "the case file sets geometry.step"),
-    ("geometry --gauge beside a case (ignored before)", ["geometry", "--case", CG, "--gauge", "1.44", "--out", "{out}"], 2,
+    ("geometry --gauge beside a case", ["geometry", "--case", CG, "--gauge", "1.44", "--out", "{out}"], 2,
      "--set geometry.gauge=VALUE"),
     ("an irregularity file with stations going back", RUN + ["--set", "irregularity.file=\"{tmp}/back.csv\""], 2,
      "back.csv:"),
