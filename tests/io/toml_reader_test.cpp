@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <tuple>
 
 #include "test_util.hpp"
 #include "wheelset/core/error.hpp"
@@ -100,6 +101,40 @@ TEST(TomlReader, AnOverrideIsOneValueOnOneLine) {
   m = message_of([&] { apply_override(t, std::string("case.title=a\x01b")); });
   EXPECT_NE(m.find("is neither a TOML value nor a bare word"), std::string::npos) << m;
   EXPECT_DOUBLE_EQ(Section(t, "", "case.toml").table("simulation")->number("speed", "m/s"), 20.0);
+}
+
+// Session 12: toml++ 3.3 meets undefined behaviour (its whitespace test's __builtin_unreachable) on a character
+// outside ASCII outside a string or comment (found by fuzz_case once toml++ was compiled, instrumented, into the
+// library; kept in fuzz/regressions/case). Such text is refused first, with its position; in strings, quoted
+// keys and comments such characters stay allowed, as TOML says.
+TEST(TomlReader, CharactersOutsideAsciiOnlyInStringsAndComments) {
+  const std::string u = "\xc7\x9a";  // U+01DA, one of the code points that reached it
+  const std::string q3 = "\"\"\"", l3 = "'''";
+  const auto ok = write_case("unicode_ok.toml", "# " + u + " in a comment\n[case]\ntitle = \"caf" + u + "\" # " + u +
+                                                    "\n\"" + u + "\" = 'lit " + u + "'\nm = " + q3 + "\n" + u +
+                                                    " \"\" \"\"" + q3 + "\nn = " + l3 + u + l3 + "\nk = 1\n");
+  const toml::table t = parse_toml_file(ok);
+  EXPECT_EQ(t["case"]["title"].value_or(std::string()), "caf" + u);
+  EXPECT_EQ(t["case"][u].value_or(std::string()), "lit " + u);
+  EXPECT_EQ(t["case"]["m"].value_or(std::string()), u + " \"\" \"\"");
+  EXPECT_EQ(t["case"]["n"].value_or(std::string()), u);
+  EXPECT_EQ(t["case"]["k"].value_or(0), 1);
+  for (const auto& [name, text, where] :
+       {std::tuple{"value.toml", "[s]\natol = " + u + "-9\n", ":2:8:"},
+        std::tuple{"after.toml", "[s]\nx = \"a\" " + u + "\n", ":2:9:"},
+        std::tuple{"key.toml", "[s]\n" + u + " = 1\n", ":2:1:"},
+        std::tuple{"escaped.toml", "[s]\nx = \"a\\\"\" " + u + "\n", ":2:11:"}}) {
+    const auto p = write_case(name, text);
+    const std::string m = message_of([&] { parse_toml_file(p); });
+    EXPECT_NE(m.find(std::string(name) + where + " a character outside ASCII"), std::string::npos) << m;
+  }
+  toml::table o;
+  apply_override(o, "case.title=caf" + u);  // a bare word: a string
+  EXPECT_EQ(o["case"]["title"].value_or(std::string()), "caf" + u);
+  apply_override(o, "case.title=\"" + u + "\"");
+  EXPECT_EQ(o["case"]["title"].value_or(std::string()), u);
+  const std::string m = message_of([&] { apply_override(o, "case.title=a\"" + u); });
+  EXPECT_NE(m.find("is neither a TOML value nor a bare word"), std::string::npos) << m;
 }
 
 }  // namespace

@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "wheelset/core/error.hpp"
@@ -28,6 +30,60 @@ std::string describe(const toml::node& n) {
   return ss.str();
 }
 
+// The first byte outside ASCII that stands outside a string and a comment, or npos. TOML allows such characters
+// only in strings (quoted keys too) and comments; elsewhere toml++ 3.3 asks whether the character is whitespace,
+// and for most code points below U+049A that test reaches its __builtin_unreachable (undefined behaviour, found
+// by fuzz_case under UBSan). So such a text is refused before toml++ sees it.
+std::size_t non_ascii_outside_strings(std::string_view text) {
+  enum class In { code, comment, basic, literal, multi_basic, multi_literal } in = In::code;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    auto starts = [&](std::string_view q) { return text.substr(i, q.size()) == q; };
+    // A multi-line string is closed by three quotes of up to five in a row (the first two may be its content).
+    auto close = [&](char q) {
+      i += 2;
+      while (i + 1 < text.size() && text[i + 1] == q) ++i;
+      in = In::code;
+    };
+    switch (in) {
+      case In::code:
+        if (static_cast<unsigned char>(c) >= 0x80) return i;
+        if (c == '#') {
+          in = In::comment;
+        } else if (starts(R"(""")")) {
+          in = In::multi_basic;
+          i += 2;
+        } else if (starts("'''")) {
+          in = In::multi_literal;
+          i += 2;
+        } else if (c == '"') {
+          in = In::basic;
+        } else if (c == '\'') {
+          in = In::literal;
+        }
+        break;
+      case In::comment:
+        if (c == '\n') in = In::code;
+        break;
+      case In::basic:  // one line: a newline ends it too (toml++ then reports the unterminated string)
+        if (c == '\\') ++i;
+        else if (c == '"' || c == '\n') in = In::code;
+        break;
+      case In::literal:
+        if (c == '\'' || c == '\n') in = In::code;
+        break;
+      case In::multi_basic:
+        if (c == '\\') ++i;
+        else if (starts(R"(""")")) close('"');
+        break;
+      case In::multi_literal:
+        if (starts("'''")) close('\'');
+        break;
+    }
+  }
+  return std::string_view::npos;
+}
+
 }  // namespace
 
 toml::table parse_toml_file(const std::filesystem::path& path) {
@@ -35,8 +91,17 @@ toml::table parse_toml_file(const std::filesystem::path& path) {
   if (!in) throw IoError(fmt::format("cannot read case file '{}'", path.string()));
   std::stringstream ss;
   ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (const std::size_t at = non_ascii_outside_strings(text); at != std::string_view::npos) {
+    const auto begin = text.begin() + static_cast<std::ptrdiff_t>(at);
+    const auto line = std::count(text.begin(), begin, '\n') + 1;
+    const auto column = begin - std::find(std::make_reverse_iterator(begin), text.rend(), '\n').base() + 1;
+    throw InputError(fmt::format("{}:{}:{}: a character outside ASCII (byte 0x{:02x}) outside a string and a "
+                                 "comment, where TOML allows none",
+                                 path.string(), line, column, static_cast<unsigned char>(text[at])));
+  }
   try {
-    return toml::parse(ss.str(), path.string());
+    return toml::parse(text, path.string());
   } catch (const toml::parse_error& e) {
     throw InputError(fmt::format("{}: {}", position(e.source(), path.string()), e.description()));
   }
@@ -53,9 +118,17 @@ void apply_override(toml::table& root, std::string_view assignment) {
   if (value.find_first_of("\n\r") != std::string::npos)
     throw InputError(fmt::format("--set '{}': the value must be on one line (one --set per key)", key));
   toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + value, source);
-  } catch (const toml::parse_error&) {
+  // A character outside ASCII outside a string makes it no TOML value: then only a bare word (below) can it be.
+  const std::string text = "v = " + value;
+  bool toml_value = non_ascii_outside_strings(text) == std::string_view::npos;
+  if (toml_value) {
+    try {
+      parsed = toml::parse(text, source);
+    } catch (const toml::parse_error&) {
+      toml_value = false;
+    }
+  }
+  if (!toml_value) {
     // A number beyond the range of a double (1e400) is not a bare word: say what it is.
     errno = 0;
     char* end = nullptr;
@@ -63,8 +136,13 @@ void apply_override(toml::table& root, std::string_view assignment) {
     if (!value.empty() && end == value.c_str() + value.size() && errno == ERANGE && std::abs(v) > 1)
       throw InputError(fmt::format("--set {}={}: the number is beyond the range of a double (about 1.8e308)", key,
                                    value));
-    try {  // a bare word (e.g. --set contact.law=polach) is a string
-      parsed = toml::parse("v = \"" + value + "\"", source);
+    const std::string word = "v = \"" + value + "\"";  // a bare word (e.g. --set contact.law=polach) is a string
+    if (non_ascii_outside_strings(word) != std::string_view::npos)
+      throw InputError(fmt::format("--set {}: '{}' is neither a TOML value nor a bare word (a character outside "
+                                   "ASCII outside a string)",
+                                   key, value));
+    try {
+      parsed = toml::parse(word, source);
     } catch (const toml::parse_error& e) {
       throw InputError(fmt::format("--set {}: '{}' is neither a TOML value nor a bare word ({})", key, value,
                                    e.description()));
