@@ -95,7 +95,9 @@ toml::table parse_toml_file(const std::filesystem::path& path) {
   if (const std::size_t at = non_ascii_outside_strings(text); at != std::string_view::npos) {
     const auto begin = text.begin() + static_cast<std::ptrdiff_t>(at);
     const auto line = std::count(text.begin(), begin, '\n') + 1;
-    const auto column = begin - std::find(std::make_reverse_iterator(begin), text.rend(), '\n').base() + 1;
+    // The column in characters, as an editor shows it: UTF-8 continuation bytes do not start one.
+    const auto column = std::count_if(std::find(std::make_reverse_iterator(begin), text.rend(), '\n').base(), begin,
+                                      [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }) + 1;
     throw InputError(fmt::format("{}:{}:{}: a character outside ASCII (byte 0x{:02x}) outside a string and a "
                                  "comment, where TOML allows none",
                                  path.string(), line, column, static_cast<unsigned char>(text[at])));
