@@ -101,7 +101,7 @@ void register_limit_cycle(CLI::App& app) {
   c->add_option("--out", o->out, "directory for limit_cycles.csv and limit_cycles.json");
   c->add_option("--distance", o->distance, "distance to run at each speed [m]: end time = distance / speed "
                  "(default: the case's end time)");
-  c->add_option("--jobs", o->jobs, "parallel runs (default: the number of cores)");
+  c->add_option("--jobs", o->jobs, "parallel runs (default: the number of cores)")->check(CLI::Range(1, 1024));
   c->add_option("--set", o->set, "override a case-file key (repeatable)");
   c->add_flag("--json", o->json, "print a JSON list of {speed, initial_y, outcome, amplitude, frequency, ...}");
   c->callback([o] { run(*o); });

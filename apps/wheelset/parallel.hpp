@@ -20,20 +20,24 @@ inline unsigned job_threads(int jobs) {
 }
 
 /// Calls body(i) for i = 0 .. n-1 on min(threads, n) threads (on the calling one when that is one). The first
-/// exception a call throws ends the loop (the calls begun finish, no new one begins) and is rethrown.
+/// exception a call throws ends the loop (the calls begun finish, no new one begins) and is rethrown; so is a
+/// failure to start a thread, after the threads started have ended.
 template <class Body>
 void parallel_for(std::size_t n, unsigned threads, Body&& body) {
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
   std::exception_ptr error;
+  auto fail = [&] {
+    const std::lock_guard lock(mutex);
+    if (!error) error = std::current_exception();
+    next = n;
+  };
   auto worker = [&] {
     for (std::size_t i; (i = next++) < n;) {
       try {
         body(i);
       } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!error) error = std::current_exception();
-        next = n;
+        fail();
       }
     }
   };
@@ -42,7 +46,12 @@ void parallel_for(std::size_t n, unsigned threads, Body&& body) {
     worker();
   } else {
     std::vector<std::thread> pool;
-    for (std::size_t k = 0; k < count; ++k) pool.emplace_back(worker);
+    pool.reserve(count);
+    try {
+      for (std::size_t k = 0; k < count; ++k) pool.emplace_back(worker);
+    } catch (...) {  // std::system_error: the threads started finish what they took
+      fail();
+    }
     for (std::thread& t : pool) t.join();
   }
   if (error) std::rethrow_exception(error);

@@ -104,14 +104,16 @@ TEST(TomlReader, AnOverrideIsOneValueOnOneLine) {
 }
 
 // Session 12: toml++ 3.3 meets undefined behaviour (its whitespace test's __builtin_unreachable) on a character
-// outside ASCII outside a string or comment (found by fuzz_case once toml++ was compiled, instrumented, into the
-// library; kept in fuzz/regressions/case). Such text is refused first, with its position; in strings, quoted
-// keys and comments such characters stay allowed, as TOML says.
+// outside ASCII outside a string or comment, and after a backslash (or a line-ending backslash's whitespace) in a
+// multi-line basic string (found by fuzz_case once toml++ was compiled, instrumented, into the library, and by
+// review; kept in fuzz/regressions/case). Such text is refused first, with its position; elsewhere in strings,
+// in quoted keys and in comments such characters stay allowed, as TOML says; a byte-order mark is skipped.
 TEST(TomlReader, CharactersOutsideAsciiOnlyInStringsAndComments) {
   const std::string u = "\xc7\x9a";  // U+01DA, one of the code points that reached it
   const std::string q3 = "\"\"\"", l3 = "'''";
-  const auto ok = write_case("unicode_ok.toml", "# " + u + " in a comment\n[case]\ntitle = \"caf" + u + "\" # " + u +
-                                                    "\n\"" + u + "\" = 'lit " + u + "'\nm = " + q3 + "\n" + u +
+  const std::string bom = "\xEF\xBB\xBF";
+  const auto ok = write_case("unicode_ok.toml", bom + "# " + u + " in a comment\n[case]\ntitle = \"caf" + u + "\" # " +
+                                                    u + "\n\"" + u + "\" = 'lit " + u + "'\nm = " + q3 + "\n" + u +
                                                     " \"\" \"\"" + q3 + "\nn = " + l3 + u + l3 + "\nk = 1\n");
   const toml::table t = parse_toml_file(ok);
   EXPECT_EQ(t["case"]["title"].value_or(std::string()), "caf" + u);
@@ -123,10 +125,12 @@ TEST(TomlReader, CharactersOutsideAsciiOnlyInStringsAndComments) {
        {std::tuple{"value.toml", "[s]\natol = " + u + "-9\n", ":2:8:"},
         std::tuple{"after.toml", "[s]\nx = \"a\" " + u + "\n", ":2:9:"},
         std::tuple{"key.toml", "[s]\n" + u + " = 1\n", ":2:1:"},
-        std::tuple{"escaped.toml", "[s]\nx = \"a\\\"\" " + u + "\n", ":2:11:"}}) {
+        std::tuple{"escaped.toml", "[s]\nx = \"a\\\"\" " + u + "\n", ":2:11:"},
+        std::tuple{"line_end.toml", "[s]\nx = " + q3 + "caf\\  \n  " + u + q3 + "\n", ":3:3:"},
+        std::tuple{"after_backslash.toml", "[s]\nx = " + q3 + "\\" + u + q3 + "\n", ":2:9:"}}) {
     const auto p = write_case(name, text);
     const std::string m = message_of([&] { parse_toml_file(p); });
-    EXPECT_NE(m.find(std::string(name) + where + " a character outside ASCII"), std::string::npos) << m;
+    EXPECT_NE(m.find(std::string(name) + where + " a byte outside ASCII"), std::string::npos) << m;
   }
   toml::table o;
   apply_override(o, "case.title=caf" + u);  // a bare word: a string

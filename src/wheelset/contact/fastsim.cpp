@@ -99,7 +99,8 @@ namespace {
 // arm to sx, sy, sm. The vector version computes the slip projection's factor g/|p| for both lanes of a register
 // when either slips and keeps it only where |p| exceeds the bound (f = 1 elsewhere); the scalar version computes
 // it lane by lane. Both do the same operations in the same order on each lane (IEEE sqrt and division are
-// correctly rounded), so they give the same bits.
+// correctly rounded, and this file is compiled without fused multiply-adds: contact/CMakeLists.txt), so they give
+// the same bits.
 struct Block {
   double y[kLanes], dx[kLanes], rate_x[kLanes];
   double sx[kLanes] = {}, sy[kLanes] = {}, sm[kLanes] = {};

@@ -54,7 +54,7 @@ enum class FastsimBound {
 };
 
 /// Options of FASTSIM. The default grid (20 x 20) keeps the discretisation error of the forces at or below about
-/// 1.5 % (elliptic bound; 0.4 % parabolic) for translational creepage and 1 % with large spin, at about 1.5
+/// 1.5 % (elliptic bound; 0.4 % parabolic) for translational creepage and 1 % with large spin, at about 0.7
 /// microseconds per evaluation (convergence table in docs/creep_laws.md). The default bound is the elliptic one:
 /// against the exact theory (CONTACT) it is nearer on both published series (docs/creep_laws.md).
 struct FastsimOptions {

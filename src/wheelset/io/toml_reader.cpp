@@ -30,13 +30,18 @@ std::string describe(const toml::node& n) {
   return ss.str();
 }
 
-// The first byte outside ASCII that stands outside a string and a comment, or npos. TOML allows such characters
-// only in strings (quoted keys too) and comments; elsewhere toml++ 3.3 asks whether the character is whitespace,
-// and for most code points below U+049A that test reaches its __builtin_unreachable (undefined behaviour, found
-// by fuzz_case under UBSan). So such a text is refused before toml++ sees it.
+// The first byte outside ASCII that toml++ 3.3 must not see, or npos. TOML allows such bytes only in strings
+// (quoted keys too) and comments; elsewhere toml++ 3.3 asks whether the character is whitespace, and for the code
+// points U+00A1-U+0499 and U+FB06-U+FEFE that test reaches its __builtin_unreachable (undefined behaviour, found
+// by fuzz_case under UBSan; upstream marzer/tomlplusplus#190). It asks the same of the character after a
+// backslash in a multi-line basic string, and after the whitespace that follows a line-ending backslash there, so
+// a byte outside ASCII in those two places is refused as well (valid TOML, beyond what toml++ 3.3 can read). A
+// leading UTF-8 byte-order mark is skipped, as toml++ does.
 std::size_t non_ascii_outside_strings(std::string_view text) {
   enum class In { code, comment, basic, literal, multi_basic, multi_literal } in = In::code;
-  for (std::size_t i = 0; i < text.size(); ++i) {
+  auto high = [&](std::size_t i) { return i < text.size() && static_cast<unsigned char>(text[i]) >= 0x80; };
+  const std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
+  for (std::size_t i = start; i < text.size(); ++i) {
     const char c = text[i];
     auto starts = [&](std::string_view q) { return text.substr(i, q.size()) == q; };
     // A multi-line string is closed by three quotes of up to five in a row (the first two may be its content).
@@ -47,7 +52,7 @@ std::size_t non_ascii_outside_strings(std::string_view text) {
     };
     switch (in) {
       case In::code:
-        if (static_cast<unsigned char>(c) >= 0x80) return i;
+        if (high(i)) return i;
         if (c == '#') {
           in = In::comment;
         } else if (starts(R"(""")")) {
@@ -73,8 +78,14 @@ std::size_t non_ascii_outside_strings(std::string_view text) {
         if (c == '\'' || c == '\n') in = In::code;
         break;
       case In::multi_basic:
-        if (c == '\\') ++i;
-        else if (starts(R"(""")")) close('"');
+        if (c == '\\') {
+          std::size_t j = i + 1;
+          while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r' || text[j] == '\n')) ++j;
+          if (high(j)) return j;
+          i = j == i + 1 ? j : j - 1;  // an escape's character, or the whitespace a line-ending backslash trims
+        } else if (starts(R"(""")")) {
+          close('"');
+        }
         break;
       case In::multi_literal:
         if (starts("'''")) close('\'');
@@ -98,8 +109,8 @@ toml::table parse_toml_file(const std::filesystem::path& path) {
     // The column in characters, as an editor shows it: UTF-8 continuation bytes do not start one.
     const auto column = std::count_if(std::find(std::make_reverse_iterator(begin), text.rend(), '\n').base(), begin,
                                       [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }) + 1;
-    throw InputError(fmt::format("{}:{}:{}: a character outside ASCII (byte 0x{:02x}) outside a string and a "
-                                 "comment, where TOML allows none",
+    throw InputError(fmt::format("{}:{}:{}: a byte outside ASCII (0x{:02x}) where only strings and comments may "
+                                 "have one (docs/cases.md)",
                                  path.string(), line, column, static_cast<unsigned char>(text[at])));
   }
   try {
@@ -120,7 +131,7 @@ void apply_override(toml::table& root, std::string_view assignment) {
   if (value.find_first_of("\n\r") != std::string::npos)
     throw InputError(fmt::format("--set '{}': the value must be on one line (one --set per key)", key));
   toml::table parsed;
-  // A character outside ASCII outside a string makes it no TOML value: then only a bare word (below) can it be.
+  // A byte outside ASCII outside a string makes it no TOML value (for toml++ 3.3): then only a bare word (below).
   const std::string text = "v = " + value;
   bool toml_value = non_ascii_outside_strings(text) == std::string_view::npos;
   if (toml_value) {
@@ -140,8 +151,8 @@ void apply_override(toml::table& root, std::string_view assignment) {
                                    value));
     const std::string word = "v = \"" + value + "\"";  // a bare word (e.g. --set contact.law=polach) is a string
     if (non_ascii_outside_strings(word) != std::string_view::npos)
-      throw InputError(fmt::format("--set {}: '{}' is neither a TOML value nor a bare word (a character outside "
-                                   "ASCII outside a string)",
+      throw InputError(fmt::format("--set {}: '{}' is neither a TOML value nor a bare word (a byte outside ASCII "
+                                   "outside a string)",
                                    key, value));
     try {
       parsed = toml::parse(word, source);
