@@ -127,7 +127,8 @@ TEST(TomlReader, CharactersOutsideAsciiOnlyInStringsAndComments) {
         std::tuple{"key.toml", "[s]\n" + u + " = 1\n", ":2:1:"},
         std::tuple{"escaped.toml", "[s]\nx = \"a\\\"\" " + u + "\n", ":2:11:"},
         std::tuple{"line_end.toml", "[s]\nx = " + q3 + "caf\\  \n  " + u + q3 + "\n", ":3:3:"},
-        std::tuple{"after_backslash.toml", "[s]\nx = " + q3 + "\\" + u + q3 + "\n", ":2:9:"}}) {
+        std::tuple{"after_backslash.toml", "[s]\nx = " + q3 + "\\" + u + q3 + "\n", ":2:9:"},
+        std::tuple{"one_line_backslash.toml", "[s]\nx =1=\"\\" + u + "\"\n", ":2:8:"}}) {
     const auto p = write_case(name, text);
     const std::string m = message_of([&] { parse_toml_file(p); });
     EXPECT_NE(m.find(std::string(name) + where + " a byte outside ASCII"), std::string::npos) << m;

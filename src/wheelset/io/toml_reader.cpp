@@ -36,7 +36,8 @@ std::string describe(const toml::node& n) {
 // by fuzz_case under UBSan; upstream marzer/tomlplusplus#190). It asks the same of the character after a
 // backslash in a multi-line basic string, and after the whitespace that follows a line-ending backslash there, so
 // a byte outside ASCII in those two places is refused as well (valid TOML, beyond what toml++ 3.3 can read). A
-// leading UTF-8 byte-order mark is skipped, as toml++ does.
+// leading UTF-8 byte-order mark is skipped, as toml++ does. (After a backslash in a one-line string such a byte
+// is no escape either: refused too, which toml++ 3.3 also tests for whitespace on some paths.)
 std::size_t non_ascii_outside_strings(std::string_view text) {
   enum class In { code, comment, basic, literal, multi_basic, multi_literal } in = In::code;
   auto high = [&](std::size_t i) { return i < text.size() && static_cast<unsigned char>(text[i]) >= 0x80; };
@@ -71,8 +72,12 @@ std::size_t non_ascii_outside_strings(std::string_view text) {
         if (c == '\n') in = In::code;
         break;
       case In::basic:  // one line: a newline ends it too (toml++ then reports the unterminated string)
-        if (c == '\\') ++i;
-        else if (c == '"' || c == '\n') in = In::code;
+        if (c == '\\') {
+          if (high(i + 1)) return i + 1;  // no escape, and toml++ 3.3 tests it for whitespace
+          ++i;
+        } else if (c == '"' || c == '\n') {
+          in = In::code;
+        }
         break;
       case In::literal:
         if (c == '\'' || c == '\n') in = In::code;
