@@ -103,15 +103,14 @@ TEST(TomlReader, AnOverrideIsOneValueOnOneLine) {
   EXPECT_DOUBLE_EQ(Section(t, "", "case.toml").table("simulation")->number("speed", "m/s"), 20.0);
 }
 
-// Session 12: toml++ 3.3 meets undefined behaviour (its whitespace test's __builtin_unreachable) on a character
-// outside ASCII outside a string or comment, and after a backslash (or a line-ending backslash's whitespace) in a
-// multi-line basic string (found by fuzz_case once toml++ was compiled, instrumented, into the library, and by
-// review; kept in fuzz/regressions/case). Such text is refused first, with its position; elsewhere in strings,
-// in quoted keys and in comments such characters stay allowed, as TOML says; a byte-order mark is skipped.
+// Session 12: toml++ 3.3 meets undefined behaviour (its whitespace test's __builtin_unreachable) on most characters
+// outside ASCII: outside a string, after a backslash, and on some error paths inside a string (found by fuzz_case
+// once toml++ was compiled, instrumented, into the library, and by review; kept in fuzz/regressions/case). So
+// toml++ reads the text in ASCII: a string's characters as escapes, a literal string as the basic one of the same
+// value, a comment's as '?'; where TOML allows none, the text is refused with its position.
 TEST(TomlReader, CharactersOutsideAsciiOnlyInStringsAndComments) {
   const std::string u = "\xc7\x9a";  // U+01DA, one of the code points that reached it
-  const std::string q3 = "\"\"\"", l3 = "'''";
-  const std::string bom = "\xEF\xBB\xBF";
+  const std::string q3 = "\"\"\"", l3 = "'''", bom = "\xEF\xBB\xBF";
   const auto ok = write_case("unicode_ok.toml", bom + "# " + u + " in a comment\n[case]\ntitle = \"caf" + u + "\" # " +
                                                     u + "\n\"" + u + "\" = 'lit " + u + "'\nm = " + q3 + "\n" + u +
                                                     " \"\" \"\"" + q3 + "\nn = " + l3 + u + l3 + "\nk = 1\n");
@@ -121,14 +120,25 @@ TEST(TomlReader, CharactersOutsideAsciiOnlyInStringsAndComments) {
   EXPECT_EQ(t["case"]["m"].value_or(std::string()), u + " \"\" \"\"");
   EXPECT_EQ(t["case"]["n"].value_or(std::string()), u);
   EXPECT_EQ(t["case"]["k"].value_or(0), 1);
+  // Literal strings keep their backslashes and quotes (and a closing run of quotes its first ones); a line-ending
+  // backslash trims up to the character after it; an escape stays an escape.
+  const auto lit = write_case("unicode_lit.toml", "a = 'x\\y\"" + u + "'\nb = " + l3 + "\n\\\"" + u + "\"''" + l3 +
+                                                      "\nc = " + q3 + "caf\\  \n  " + u + q3 + "\nd = \"\\u00e9" + u +
+                                                      "\"\n");
+  const toml::table tl = parse_toml_file(lit);
+  EXPECT_EQ(tl["a"].value_or(std::string()), "x\\y\"" + u);
+  EXPECT_EQ(tl["b"].value_or(std::string()), "\\\"" + u + "\"''");
+  EXPECT_EQ(tl["c"].value_or(std::string()), "caf" + u);
+  EXPECT_EQ(tl["d"].value_or(std::string()), "\xc3\xa9" + u);
   for (const auto& [name, text, where] :
        {std::tuple{"value.toml", "[s]\natol = " + u + "-9\n", ":2:8:"},
         std::tuple{"after.toml", "[s]\nx = \"a\" " + u + "\n", ":2:9:"},
         std::tuple{"key.toml", "[s]\n" + u + " = 1\n", ":2:1:"},
         std::tuple{"escaped.toml", "[s]\nx = \"a\\\"\" " + u + "\n", ":2:11:"},
-        std::tuple{"line_end.toml", "[s]\nx = " + q3 + "caf\\  \n  " + u + q3 + "\n", ":3:3:"},
         std::tuple{"after_backslash.toml", "[s]\nx = " + q3 + "\\" + u + q3 + "\n", ":2:9:"},
-        std::tuple{"one_line_backslash.toml", "[s]\nx =1=\"\\" + u + "\"\n", ":2:8:"}}) {
+        std::tuple{"one_line_backslash.toml", "[s]\nx =1=\"\\" + u + "\"\n", ":2:8:"},
+        std::tuple{"not_utf8.toml", std::string("[s]\nx = \"a\xff\"\n"), ":2:7:"},
+        std::tuple{"comment_not_utf8.toml", std::string("[s]\nx = 1 # \xc3(\n"), ":2:9:"}}) {
     const auto p = write_case(name, text);
     const std::string m = message_of([&] { parse_toml_file(p); });
     EXPECT_NE(m.find(std::string(name) + where + " a byte outside ASCII"), std::string::npos) << m;
@@ -136,8 +146,8 @@ TEST(TomlReader, CharactersOutsideAsciiOnlyInStringsAndComments) {
   toml::table o;
   apply_override(o, "case.title=caf" + u);  // a bare word: a string
   EXPECT_EQ(o["case"]["title"].value_or(std::string()), "caf" + u);
-  apply_override(o, "case.title=\"" + u + "\"");
-  EXPECT_EQ(o["case"]["title"].value_or(std::string()), u);
+  apply_override(o, "case.title='" + u + "\\'");
+  EXPECT_EQ(o["case"]["title"].value_or(std::string()), u + "\\");
   const std::string m = message_of([&] { apply_override(o, "case.title=a\"" + u); });
   EXPECT_NE(m.find("is neither a TOML value nor a bare word"), std::string::npos) << m;
 }

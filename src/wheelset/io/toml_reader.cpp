@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -30,74 +31,119 @@ std::string describe(const toml::node& n) {
   return ss.str();
 }
 
-// The first byte outside ASCII that toml++ 3.3 must not see, or npos. TOML allows such bytes only in strings
-// (quoted keys too) and comments; elsewhere toml++ 3.3 asks whether the character is whitespace, and for the code
-// points U+00A1-U+0499 and U+FB06-U+FEFE that test reaches its __builtin_unreachable (undefined behaviour, found
-// by fuzz_case under UBSan; upstream marzer/tomlplusplus#190). It asks the same of the character after a
-// backslash in a multi-line basic string, and after the whitespace that follows a line-ending backslash there, so
-// a byte outside ASCII in those two places is refused as well (valid TOML, beyond what toml++ 3.3 can read). A
-// leading UTF-8 byte-order mark is skipped, as toml++ does. (After a backslash in a one-line string such a byte
-// is no escape either: refused too, which toml++ 3.3 also tests for whitespace on some paths.)
-std::size_t non_ascii_outside_strings(std::string_view text) {
+// The text as toml++ 3.3 may safely read it: in ASCII. For most code points outside ASCII toml++ 3.3's whitespace
+// test (asked on any character outside a string, on some error paths inside one too) reaches its
+// __builtin_unreachable: undefined behaviour, found by fuzz_case under UBSan (upstream marzer/tomlplusplus#190).
+// So every character outside ASCII in a string becomes its \u or \U escape (a literal string becomes the basic
+// string of the same value: its backslashes and double quotes escaped), one in a comment becomes '?', and one
+// anywhere else (where TOML allows none), a backslash before one, or a byte that is not UTF-8 is refused: `bad` is
+// then set to its offset. Lines keep their numbers; a column after a rewritten string may differ from the file's.
+// A leading UTF-8 byte-order mark is dropped, as toml++ does.
+std::string ascii_toml(std::string_view text, std::size_t& bad) {
   enum class In { code, comment, basic, literal, multi_basic, multi_literal } in = In::code;
+  std::string out;
+  out.reserve(text.size() + text.size() / 8);
+  bad = std::string_view::npos;
   auto high = [&](std::size_t i) { return i < text.size() && static_cast<unsigned char>(text[i]) >= 0x80; };
+  // The UTF-8 sequence at i: its code point and length, or length 0 where it is none.
+  auto decode = [&](std::size_t i, char32_t& cp) -> std::size_t {
+    const auto b = static_cast<unsigned char>(text[i]);
+    const std::size_t n = b >= 0xF5 ? 0 : b >= 0xF0 ? 4 : b >= 0xE0 ? 3 : b >= 0xC2 ? 2 : 0;
+    if (n == 0 || i + n > text.size()) return 0;
+    cp = b & (n == 2 ? 0x1F : n == 3 ? 0x0F : 0x07);
+    for (std::size_t k = 1; k < n; ++k) {
+      const auto c = static_cast<unsigned char>(text[i + k]);
+      if ((c & 0xC0) != 0x80) return 0;
+      cp = (cp << 6) | (c & 0x3F);
+    }
+    const bool overlong = (n == 3 && cp < 0x800) || (n == 4 && cp < 0x10000);
+    return overlong || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF) ? 0 : n;
+  };
   const std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
   for (std::size_t i = start; i < text.size(); ++i) {
     const char c = text[i];
     auto starts = [&](std::string_view q) { return text.substr(i, q.size()) == q; };
-    // A multi-line string is closed by three quotes of up to five in a row (the first two may be its content).
-    auto close = [&](char q) {
-      i += 2;
-      while (i + 1 < text.size() && text[i + 1] == q) ++i;
-      in = In::code;
-    };
+    if (high(i) && in != In::code) {
+      char32_t cp = 0;
+      const std::size_t n = decode(i, cp);
+      if (n == 0) {
+        bad = i;
+        return out;
+      }
+      const auto u = static_cast<std::uint32_t>(cp);
+      out += in == In::comment ? std::string("?")
+             : cp > 0xFFFF     ? fmt::format("\\U{:08X}", u)
+                               : fmt::format("\\u{:04X}", u);
+      i += n - 1;
+      continue;
+    }
     switch (in) {
       case In::code:
-        if (high(i)) return i;
+        if (high(i)) {
+          bad = i;
+          return out;
+        }
         if (c == '#') {
           in = In::comment;
-        } else if (starts(R"(""")")) {
-          in = In::multi_basic;
+        } else if (starts(R"(""")") || starts("'''")) {
+          in = c == '"' ? In::multi_basic : In::multi_literal;
+          out += R"(""")";
           i += 2;
-        } else if (starts("'''")) {
-          in = In::multi_literal;
-          i += 2;
-        } else if (c == '"') {
-          in = In::basic;
-        } else if (c == '\'') {
-          in = In::literal;
+          continue;
+        } else if (c == '"' || c == '\'') {
+          in = c == '"' ? In::basic : In::literal;
+          out += '"';
+          continue;
         }
         break;
       case In::comment:
         if (c == '\n') in = In::code;
         break;
-      case In::basic:  // one line: a newline ends it too (toml++ then reports the unterminated string)
-        if (c == '\\') {
-          if (high(i + 1)) return i + 1;  // no escape, and toml++ 3.3 tests it for whitespace
-          ++i;
-        } else if (c == '"' || c == '\n') {
+      case In::basic:
+      case In::multi_basic:
+        if (c == '\\') {  // an escape: its next character is ASCII (a line-ending backslash's whitespace too)
+          if (high(i + 1)) {
+            bad = i + 1;
+            return out;
+          }
+          out += c;
+          if (i + 1 < text.size()) out += text[++i];
+          continue;
+        }
+        if (in == In::multi_basic && starts(R"(""")")) {
+          // closed by three quotes of up to five in a row (the first two may be its content)
+          std::size_t q = 3;
+          while (q < 5 && i + q < text.size() && text[i + q] == '"') ++q;
+          out.append(text.substr(i, q));
+          i += q - 1;
+          in = In::code;
+          continue;
+        } else if (in == In::basic && (c == '"' || c == '\n')) {  // a newline: toml++ reports the open string
           in = In::code;
         }
         break;
       case In::literal:
-        if (c == '\'' || c == '\n') in = In::code;
-        break;
-      case In::multi_basic:
-        if (c == '\\') {
-          std::size_t j = i + 1;
-          while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r' || text[j] == '\n')) ++j;
-          if (high(j)) return j;
-          i = j == i + 1 ? j : j - 1;  // an escape's character, or the whitespace a line-ending backslash trims
-        } else if (starts(R"(""")")) {
-          close('"');
-        }
-        break;
       case In::multi_literal:
-        if (starts("'''")) close('\'');
+        if (in == In::multi_literal && starts("'''")) {
+          std::size_t q = 3;
+          while (q < 5 && i + q < text.size() && text[i + q] == '\'') ++q;
+          out.append(q - 3, '\'');
+          out += R"(""")";
+          i += q - 1;
+          in = In::code;
+          continue;
+        }
+        if (in == In::literal && (c == '\'' || c == '\n')) {
+          out += c == '\'' ? '"' : '\n';
+          in = In::code;
+          continue;
+        }
+        if (c == '\\' || c == '"') out += '\\';  // no escapes in a literal string: its characters as they are
         break;
     }
+    out += c;
   }
-  return std::string_view::npos;
+  return out;
 }
 
 }  // namespace
@@ -107,16 +153,18 @@ toml::table parse_toml_file(const std::filesystem::path& path) {
   if (!in) throw IoError(fmt::format("cannot read case file '{}'", path.string()));
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string text = ss.str();
-  if (const std::size_t at = non_ascii_outside_strings(text); at != std::string_view::npos) {
-    const auto begin = text.begin() + static_cast<std::ptrdiff_t>(at);
-    const auto line = std::count(text.begin(), begin, '\n') + 1;
+  const std::string file = ss.str();
+  std::size_t at = 0;
+  const std::string text = ascii_toml(file, at);
+  if (at != std::string_view::npos) {
+    const auto begin = file.begin() + static_cast<std::ptrdiff_t>(at);
+    const auto line = std::count(file.begin(), begin, '\n') + 1;
     // The column in characters, as an editor shows it: UTF-8 continuation bytes do not start one.
-    const auto column = std::count_if(std::find(std::make_reverse_iterator(begin), text.rend(), '\n').base(), begin,
+    const auto column = std::count_if(std::find(std::make_reverse_iterator(begin), file.rend(), '\n').base(), begin,
                                       [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }) + 1;
-    throw InputError(fmt::format("{}:{}:{}: a byte outside ASCII (0x{:02x}) where only strings and comments may "
-                                 "have one (docs/cases.md)",
-                                 path.string(), line, column, static_cast<unsigned char>(text[at])));
+    throw InputError(fmt::format("{}:{}:{}: a byte outside ASCII (0x{:02x}) where it may not stand: outside a string "
+                                 "and a comment, after a backslash, or not UTF-8 (docs/cases.md)",
+                                 path.string(), line, column, static_cast<unsigned char>(file[at])));
   }
   try {
     return toml::parse(text, path.string());
@@ -136,9 +184,10 @@ void apply_override(toml::table& root, std::string_view assignment) {
   if (value.find_first_of("\n\r") != std::string::npos)
     throw InputError(fmt::format("--set '{}': the value must be on one line (one --set per key)", key));
   toml::table parsed;
-  // A byte outside ASCII outside a string makes it no TOML value (for toml++ 3.3): then only a bare word (below).
-  const std::string text = "v = " + value;
-  bool toml_value = non_ascii_outside_strings(text) == std::string_view::npos;
+  // A byte outside ASCII outside a string makes it no TOML value: then only a bare word (below) can it be.
+  std::size_t bad = 0;
+  const std::string text = ascii_toml("v = " + value, bad);
+  bool toml_value = bad == std::string_view::npos;
   if (toml_value) {
     try {
       parsed = toml::parse(text, source);
@@ -154,10 +203,10 @@ void apply_override(toml::table& root, std::string_view assignment) {
     if (!value.empty() && end == value.c_str() + value.size() && errno == ERANGE && std::abs(v) > 1)
       throw InputError(fmt::format("--set {}={}: the number is beyond the range of a double (about 1.8e308)", key,
                                    value));
-    const std::string word = "v = \"" + value + "\"";  // a bare word (e.g. --set contact.law=polach) is a string
-    if (non_ascii_outside_strings(word) != std::string_view::npos)
+    const std::string word = ascii_toml("v = \"" + value + "\"", bad);  // a bare word (contact.law=polach) is a string
+    if (bad != std::string_view::npos)
       throw InputError(fmt::format("--set {}: '{}' is neither a TOML value nor a bare word (a byte outside ASCII "
-                                   "outside a string)",
+                                   "outside a string, after a backslash, or not UTF-8)",
                                    key, value));
     try {
       parsed = toml::parse(word, source);
