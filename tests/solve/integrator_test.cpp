@@ -140,6 +140,35 @@ TEST(Integrator, AStageThatCannotBeEvaluatedIsRetriedWithASmallerStep) {
   }
 }
 
+// The right-hand side jumps where an event function crosses zero (the wheelset's table past a contact jump): a step
+// that reaches past the guard fails its error test until it is short enough not to (or for the jump to fit the
+// tolerance). From 1 nm before the guard with a 10 ms step, that takes more tries than ARKODE's default seven.
+TEST(Integrator, AStepThatStraddlesAJumpOfTheRightHandSideShrinksUntilItsEventIsLocated) {
+  struct Guarded : OdeSystem {
+    int size() const override { return 1; }
+    bool rhs(double, const double* x, double* d) override {
+      d[0] = x[0] < 1 ? 1.0 : 1e4;
+      return true;
+    }
+    int num_events() const override { return 1; }
+    void events(double, const double* x, double* g) override { g[0] = x[0] - 1; }
+  };
+  for (Method method : {Method::fehlberg45, Method::dormand_prince, Method::cash_karp, Method::verner}) {
+    Guarded sys;
+    IntegratorOptions o;
+    o.method = method;
+    o.rtol = 1e-8;
+    o.atol = {1e-10};
+    o.initial_step = 1e-2;
+    Integrator in(sys, o, 0.0, {1 - 1e-9});
+    std::vector<double> x;
+    const AdvanceResult r = in.advance(1.0, x);
+    ASSERT_EQ(r.status, AdvanceStatus::event) << method_name(method) << ": " << r.message;
+    EXPECT_NEAR(r.t, 1e-9, 1e-10) << method_name(method);  // within the straddling step's interpolant
+    EXPECT_NEAR(x[0], 1.0, 1e-9) << method_name(method);
+  }
+}
+
 TEST(Integrator, ImplicitMethodHandlesAStiffDecay) {
   struct Stiff : OdeSystem {
     int size() const override { return 1; }

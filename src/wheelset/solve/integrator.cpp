@@ -18,6 +18,12 @@ namespace wheelset::solve {
 namespace {
 // Restarts, each with a tenth of the step, after a failed stage evaluation of an explicit method (advance()).
 constexpr int kStageRestarts = 8;
+// Error-test failures allowed in one step (ARKODE's default: 7, and the step fails at the seventh). A step that
+// reaches a contact jump before its event is located straddles a jump of the right-hand side (the table's next
+// branch lies beyond the guard), and only a step short enough for the jump to fit the tolerance passes: at one
+// strike of the wheel-load case that took 8 tries from a step of ~1 ms down to ~1e-10 s (regression tier,
+// wheel_load_110, after a 1e-10 m change of the flange-back spacing); the paper's other runs need at most 4.
+constexpr int kMaxErrorTestFailures = 30;
 // The dense output (output samples and the events' root search): cubic Hermite on the states and derivatives at the
 // step's ends, which needs no evaluation of the right-hand side. ARKODE's default for these methods, degree 4,
 // evaluates it once more per step with output and, on the paper's 30 m/s run, put samples of long steps off by
@@ -139,6 +145,7 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
     ARKStepSetUserData(m.mem, &m);
     ARKStepSVtolerances(m.mem, options.rtol, m.abstol);
     ARKStepSetMaxNumSteps(m.mem, options.max_steps);
+    ARKStepSetMaxErrTestFails(m.mem, kMaxErrorTestFailures);
     ARKStepSetErrHandlerFn(m.mem, &Impl::silent, nullptr);
     if (options.initial_step > 0) ARKStepSetInitStep(m.mem, options.initial_step);
     if (options.max_step > 0) ARKStepSetMaxStep(m.mem, options.max_step);
@@ -157,6 +164,7 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
     ERKStepSetUserData(m.mem, &m);
     ERKStepSVtolerances(m.mem, options.rtol, m.abstol);
     ERKStepSetMaxNumSteps(m.mem, options.max_steps);
+    ERKStepSetMaxErrTestFails(m.mem, kMaxErrorTestFailures);
     ERKStepSetErrHandlerFn(m.mem, &Impl::silent, nullptr);
     if (options.initial_step > 0) ERKStepSetInitStep(m.mem, options.initial_step);
     if (options.max_step > 0) ERKStepSetMaxStep(m.mem, options.max_step);
