@@ -19,6 +19,20 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::array<Side, 2> kSides{Side::left, Side::right};
 
+// Where the contact angle delta(x) first reaches `threshold` between a (below it, delta(a) = da) and b (at or
+// above, delta(b) = db), to 1e-10 m: Brent's method on delta - threshold (a NaN, a failed solve, counts as below).
+// delta is smooth within a contact branch, where the interpolation needs ~8 solves against bisection's ~23 from
+// half a millimetre; across a contact jump Brent's bracket closes on the jump as bisection's would.
+template <class Delta>
+double onset_between(Delta&& delta, double a, double b, double da, double db, double threshold) {
+  auto g = [&](double x) {
+    const double d = delta(x);
+    return std::isnan(d) ? -threshold : d - threshold;
+  };
+  const auto r = core::brent(g, a, b, da - threshold, db - threshold, 1e-10, 60);
+  return r.bracketed ? r.x : 0.5 * (a + b);
+}
+
 /// Gap of one wheel and its derivatives at axial coordinate Y, pose (y, h = 0, phi), psi = 0.
 struct Gap {
   bool valid = false;
@@ -119,10 +133,11 @@ class Searcher {
     return hi > lo;
   }
 
-  /// Scan of wheel s at (y, phi): the discrete local minima of the gap, refined, sorted by gap.
-  void scan(Side s, double y, double phi, std::vector<Cand>& out) {
+  /// Scan of wheel s at (y, phi): the discrete local minima of the gap, refined, sorted by gap. A discrete minimum
+  /// whose refinement bracket holds one of the `known` candidates (local minima already refined at this pose) is
+  /// that candidate and is left out.
+  void scan(Side s, double y, double phi, std::vector<Cand>& out, const std::vector<Cand>* known = nullptr) {
     out.clear();
-    const int i = index(s);
     const auto& ws = t_.wheel_samples(s);
     const auto& rs = t_.rail_samples(s);
     const double c = std::cos(phi), sn = std::sin(phi);
@@ -137,26 +152,40 @@ class Searcher {
     wpy_.resize(nw);
     wg_.resize(nw);
     wpz_.resize(nw);
+    // The rail under a wheel sample by linear interpolation between the rail samples, as the rail samples below
+    // take the wheel between its samples: a scan only locates the discrete minima, which refine() then solves on
+    // the exact curves (the interpolation is off by at most ~3 um where the rail head's radius is 10 mm).
     const auto& wr = t_.wheel_sample_rho(s);
+    const auto& re = t_.rail_sample_eta(s);
+    const std::size_t nr = rs.size();
+    std::size_t r = 0;  // rs[r] <= Py < rs[r + 1] for the last sample; the samples' Py rise with Y but need not
     for (std::size_t k = 0; k < nw; ++k) {
       const double Y = ws[k0 + k], rho = wr[k0 + k];
       const double Py = y + Y * c + rho * sn, Pz = Y * sn - rho * c;
       wy_[k] = Y;
       wpy_[k] = Py;
       wpz_[k] = Pz;
-      wg_[k] = t_.rail_contains(s, Py) ? Pz - t_.rail(s, Py, rh_[i]).eta : kInf;
+      if (!t_.rail_contains(s, Py) || nr < 2) {
+        wg_[k] = kInf;
+        continue;
+      }
+      while (r + 2 < nr && rs[r + 1] <= Py) ++r;
+      while (r > 0 && rs[r] > Py) --r;
+      const double w = std::clamp((Py - rs[r]) / (rs[r + 1] - rs[r]), 0.0, 1.0);
+      wg_[k] = Pz - (re[r] + w * (re[r + 1] - re[r]));
     }
     // Rail samples mapped onto the wheel (linear interpolation between wheel samples), merged in Y order.
     my_.clear();
     mg_.clear();
     std::size_t k = 0;
-    for (double u : rs) {
+    for (std::size_t j = 0; j < rs.size(); ++j) {
+      const double u = rs[j];
       while (k + 1 < nw && wpy_[k + 1] < u) ++k;
       if (k + 1 >= nw || wpy_[k] > u) continue;
       const double w = (u - wpy_[k]) / (wpy_[k + 1] - wpy_[k]);
       if (!(w >= 0 && w <= 1)) continue;
       my_.push_back(wy_[k] + w * (wy_[k + 1] - wy_[k]));
-      mg_.push_back(wpz_[k] + w * (wpz_[k + 1] - wpz_[k]) - t_.rail(s, u, rh_[i]).eta);
+      mg_.push_back(wpz_[k] + w * (wpz_[k + 1] - wpz_[k]) - re[j]);
     }
     sy_.clear();
     sg_.clear();
@@ -192,6 +221,10 @@ class Searcher {
       cd.Y = sy_[j];
       const double lo = j > 0 ? std::max(sy_[j - 1], vlo) : vlo;
       const double hi = j + 1 < n ? std::min(sy_[j + 1], vhi) : vhi;
+      if (known && std::any_of(known->begin(), known->end(), [&](const Cand& e) {
+            return std::isfinite(e.G) && e.Y >= lo && e.Y <= hi;
+          }))
+        continue;
       refine(s, cd, y, phi, lo, hi);
       if (!std::isfinite(cd.G)) continue;
       bool dup = false;
@@ -313,7 +346,7 @@ class Searcher {
         auto& cs = cands[index(s)];
         for (auto& cd : cs) follow(s, cd, y, phi);
         if (scan_each) {
-          scan(s, y, phi, fresh_);
+          scan(s, y, phi, fresh_, &cs);
           for (const auto& f : fresh_) {
             bool known = false;
             for (const auto& e : cs)
@@ -367,8 +400,8 @@ class Searcher {
   bool scan_merge(double y, double phi, std::array<std::vector<Cand>, 2>& cands) {
     bool lower = false;
     for (Side s : kSides) {
-      scan(s, y, phi, fresh_);
       auto& cs = cands[index(s)];
+      scan(s, y, phi, fresh_, &cs);
       const double best = cs.empty() ? kInf : cs[0].G;
       for (const auto& f : fresh_) {
         bool known = false;
@@ -864,7 +897,7 @@ Jump locate_jump(Searcher& S, const Solution& prev, const Solution& sol) {
   Solution sa = prev, sb = sol;
   for (int it = 0; it < 60 && std::abs(b - a) > 1e-11; ++it) {
     const double m = 0.5 * (a + b);
-    const Solution sm = S.solve_global(m, sa.phi + sa.phi1 * (m - sa.y));
+    const Solution sm = S.solve_global(m, sa.phi + sa.phi1 * (m - sa.y), &sa);
     if (!sm.ok) break;
     if (jumped_wheel(S, sa, sm) < 0) {
       a = m;
@@ -1104,15 +1137,12 @@ ContactTable build_contact_table(const WheelsetTrack& track, const SearchOptions
               jumped = true;
             }
           if (!jumped) {
-            double a = before->y, b = p->y;
-            for (int it = 0; it < 50 && std::abs(b - a) > 1e-10; ++it) {
-              const double m = 0.5 * (a + b);
-              const Solution sm = S.solve_global(m, 0.5 * (before->phi.f + p->phi.f));
-              if (!sm.ok) break;
-              const double d = std::atan(-side_sign(s) * sm.gap[i].w.d1);
-              (d >= options.flange_angle_threshold ? b : a) = m;
-            }
-            onset = 0.5 * (a + b);
+            auto delta = [&](double y) {
+              const Solution sm = S.solve_global(y, 0.5 * (before->phi.f + p->phi.f));
+              return sm.ok ? std::atan(-side_sign(s) * sm.gap[i].w.d1) : kNaN;
+            };
+            onset = onset_between(delta, before->y, p->y, before->wheel[i].contact[0].delta,
+                                  p->wheel[i].contact[0].delta, options.flange_angle_threshold);
           }
         }
         ev.side[i].flange_onset_y = onset;
@@ -1132,37 +1162,82 @@ ContactTable build_contact_table(const WheelsetTrack& track, const SearchOptions
   return ContactTable(std::move(clean), std::move(ev), std::move(info));
 }
 
-std::array<double, 2> flange_onset(const WheelsetTrack& track, const SearchOptions& options, double y_limit) {
+std::array<double, 2> flange_onset(const WheelsetTrack& track, const SearchOptions& options, double y_limit,
+                                   std::array<double, 2> march_from) {
   Searcher S(track, options);
+  const double thr = options.flange_angle_threshold, pitch = 0.5e-3;
   std::array<double, 2> out{kNaN, kNaN};
   for (Side s : kSides) {
     const int i = index(s);
     const double dir = side_sign(s);
     // Each solve continues from the previous one (its contacts seed the search, one scan verifies the minimum, a
-    // lower one found restarts it from scans): the march and the bisection move by at most 0.5 mm.
+    // lower one found restarts it from scans).
     Solution last;
-    auto delta_at = [&](double y) {
-      const Solution sol = S.solve_global(y, last.ok ? last.phi : 0.0, last.ok ? &last : nullptr);
+    auto solve = [&](double y) {  // at |y| = y on this side
+      const Solution sol = S.solve_global(dir * y, last.ok ? last.phi : 0.0, last.ok ? &last : nullptr);
       if (sol.ok) last = sol;
-      return sol.ok ? std::atan(-dir * sol.gap[i].w.d1) : kNaN;
+      return sol;
     };
-    // Coarse march then bisection.
-    double a = 0, b = kNaN;
-    for (double y = 0.5e-3; y <= y_limit + 1e-12; y += 0.5e-3) {
-      const double d = delta_at(dir * y);
-      if (std::isnan(d)) break;
-      if (d >= options.flange_angle_threshold) {
+    auto delta = [&](const Solution& sol) { return sol.ok ? std::atan(-dir * sol.gap[i].w.d1) : kNaN; };
+    // The other contact's gap above the rail while the first carries the wheel below the threshold angle, minus it
+    // once a contact at or above it carries: continuous through a jump to the flange, zero at its two-point
+    // position. NaN without a second contact.
+    auto separation = [&](const Solution& sol) {
+      if (!sol.ok || !sol.second[i]) return kNaN;
+      const double g = sol.second[i]->G;  // after finish(): relative to the seated wheelset
+      return delta(sol) < thr ? g : -g;
+    };
+    // Coarse march from march_from (from the centre when the wheel is on its flange there already), then the
+    // crossing within the last step.
+    double a = std::floor(std::max(march_from[i], 0.0) / pitch) * pitch;
+    Solution sa = solve(a);
+    if (a > 0 && !(delta(sa) < thr)) {
+      a = 0;
+      last = {};
+      sa = solve(a);
+    }
+    if (!(delta(sa) < thr)) {
+      if (sa.ok) out[i] = 0;  // on its flange already when centred
+      continue;
+    }
+    Solution sb;
+    double b = kNaN;
+    for (double y = a + pitch; y <= y_limit + 1e-12; y += pitch) {
+      const Solution sol = solve(y);
+      if (!sol.ok) break;
+      if (delta(sol) >= thr) {
         b = y;
+        sb = sol;
         break;
       }
       a = y;
+      sa = sol;
     }
     if (std::isnan(b)) continue;
-    for (int it = 0; it < 45 && b - a > 1e-10; ++it) {
-      const double m = 0.5 * (a + b);
-      (delta_at(dir * m) >= options.flange_angle_threshold ? b : a) = m;
+    // A jump to the flange: the root of the separation (smooth on either side, where Brent's interpolation
+    // converges in a few solves; delta itself jumps there). A jump that lands below the threshold angle leaves the
+    // rest of the rise to the search on delta.
+    const double ja = separation(sa), jb = separation(sb);
+    if (ja > 0 && jb < 0) {
+      auto g = [&](double y) {
+        const double v = separation(solve(y));
+        return std::isnan(v) ? ja : v;  // no second contact: taken as before the jump
+      };
+      const auto r = core::brent(g, a, b, ja, jb, 1e-10, 60);
+      if (r.bracketed && std::isfinite(r.fx)) {
+        const double past = std::min(r.x + 1e-10, b);
+        const Solution sp = solve(past);
+        if (delta(sp) >= thr) {
+          out[i] = dir * r.x;
+          continue;
+        }
+        if (sp.ok) {
+          a = past;
+          sa = sp;
+        }
+      }
     }
-    out[i] = dir * 0.5 * (a + b);
+    out[i] = dir * onset_between([&](double y) { return delta(solve(y)); }, a, b, delta(sa), delta(sb), thr);
   }
   return out;
 }
@@ -1174,17 +1249,30 @@ ClearanceResult spacing_for_clearance(const SetupInput& input, double clearance,
   // touches on its flanges (or cannot be placed) has clearance 0; one whose onset lies beyond the search limit has
   // at least that limit.
   const double y_limit = std::max(0.03, 3 * clearance);
+  // The onsets of the last spacing evaluated: a change of the spacing by dB moves each wheel by dB / 2 against its
+  // rail, so the next march starts 1 mm more than that short of the last onset instead of at the centre (the
+  // march verifies that the wheel is below the flange angle there, or starts again from the centre).
+  double last_spacing = kNaN;
+  std::array<double, 2> last_on{kNaN, kNaN};
+  std::vector<std::pair<double, std::array<double, 2>>> seen;  // (spacing, onsets): the root's are reported
   auto onset_error = [&](double spacing, std::array<double, 2>& on) {
     SetupInput in = input;
     in.flange_back_spacing = spacing;
     ++res.evaluations;
+    std::array<double, 2> from{0.0, 0.0};
+    for (int i = 0; i < 2; ++i)
+      if (std::isfinite(last_on[i]) && std::isfinite(last_spacing))
+        from[i] = std::abs(last_on[i]) - 0.5 * std::abs(spacing - last_spacing) - 1e-3;
     try {
       const WheelsetTrack t(in);
-      on = flange_onset(t, options, y_limit);
+      on = flange_onset(t, options, y_limit, from);
     } catch (const InputError&) {
       on = {0.0, 0.0};
       return -clearance;
     }
+    last_spacing = spacing;
+    last_on = on;
+    seen.emplace_back(spacing, on);
     const double l = std::isnan(on[0]) ? y_limit : on[0], r = std::isnan(on[1]) ? y_limit : -on[1];
     return 0.5 * (l + r) - clearance;
   };
@@ -1223,7 +1311,9 @@ ClearanceResult spacing_for_clearance(const SetupInput& input, double clearance,
     throw InputError(fmt::format("the search for the flange-back spacing giving {} mm of flange clearance did not "
                                  "converge",
                                  format_value(clearance * 1e3)));
-  (void)onset_error(r.x, on);
+  const auto at_root = std::find_if(seen.begin(), seen.end(), [&](const auto& e) { return e.first == r.x; });
+  if (at_root != seen.end()) on = at_root->second;
+  else (void)onset_error(r.x, on);
   res.flange_back_spacing = r.x;
   res.clearance_left = on[0];
   res.clearance_right = -on[1];

@@ -99,6 +99,10 @@ WheelsetTrack::WheelsetTrack(SetupInput input) : in_(std::move(input)) {
     rs.clear();
     for (double t : rail_curve_[i].samples(5e-4)) rs.push_back(sg * (rail_ref_[i] + t));
     std::sort(rs.begin(), rs.end());
+    auto& re = rail_eta_[i];
+    re.clear();
+    profile::CurveHint rh;
+    for (double u : rs) re.push_back(rail(s, u, rh).eta);
   }
 }
 

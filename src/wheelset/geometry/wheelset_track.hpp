@@ -111,6 +111,8 @@ class WheelsetTrack {
   /// rho at the wheel samples (same order).
   const std::vector<double>& wheel_sample_rho(Side s) const { return wheel_rho_[index(s)]; }
   const std::vector<double>& rail_samples(Side s) const { return rail_samples_[index(s)]; }
+  /// The rail's height eta at the rail samples (same order).
+  const std::vector<double>& rail_sample_eta(Side s) const { return rail_eta_[index(s)]; }
 
   /// Gauge measured on the placed rails at depth `depth` below the rail tops [m] (for reports and checks).
   double measured_gauge(double depth) const;
@@ -123,7 +125,7 @@ class WheelsetTrack {
   std::array<std::array<double, 2>, 2> wheel_Y_{}, rail_u_{};
   std::array<double, 2> crown_Y_{};
   std::array<double, 2> rail_ref_{};  // lateral distance of the rail reference from the centreline (> 0)
-  std::array<std::vector<double>, 2> wheel_samples_, wheel_rho_, rail_samples_;
+  std::array<std::vector<double>, 2> wheel_samples_, wheel_rho_, rail_samples_, rail_eta_;
 };
 
 /// Finds the gauge point of an inclined rail curve: the point on the gauge side (t < t_top) at depth below the top.
