@@ -69,11 +69,16 @@ class Searcher {
  public:
   Searcher(const WheelsetTrack& t, const SearchOptions& o) : t_(t), o_(o) {}
 
+  /// cos and sin of a roll (of a yaw), remembered for the next call: a refinement or a scan asks for one angle
+  /// again and again (the same numbers as computing them each time).
+  std::pair<double, double> cos_sin(double phi) const { return trig_phi_.at(phi); }
+  std::pair<double, double> cos_sin_psi(double psi) const { return trig_psi_.at(psi); }
+
   Gap gap(Side s, double Y, double y, double phi) const {
     Gap g;
     const int i = index(s);
     if (Y < t_.wheel_Y_min(s) || Y > t_.wheel_Y_max(s)) return g;
-    const double c = std::cos(phi), sn = std::sin(phi);
+    const auto [c, sn] = cos_sin(phi);
     const WheelEval w = t_.wheel(s, Y, wh_[i]);
     const double Py = y + Y * c + w.rho * sn;
     if (!t_.rail_contains(s, Py)) return g;
@@ -105,7 +110,7 @@ class Searcher {
 
   /// Valid axial range of wheel s at pose (y, phi): wheel domain intersected with P_y inside the rail domain.
   bool valid_range(Side s, double y, double phi, double& lo, double& hi) const {
-    const double c = std::cos(phi), sn = std::sin(phi);
+    const auto [c, sn] = cos_sin(phi);
     const int i = index(s);
     const double wlo = t_.wheel_Y_min(s), whi = t_.wheel_Y_max(s);
     auto py = [&](double Y) { return y + Y * c + t_.wheel(s, Y, wh_[i]).rho * sn; };
@@ -140,7 +145,7 @@ class Searcher {
     out.clear();
     const auto& ws = t_.wheel_samples(s);
     const auto& rs = t_.rail_samples(s);
-    const double c = std::cos(phi), sn = std::sin(phi);
+    const auto [c, sn] = cos_sin(phi);
     // Wheel samples over the rail (P_y = y + Y c + rho s with rho within r0 - 0.02 .. r0 + 0.06 m), 2 mm margin.
     const double r_lo = t_.r0(s) - 0.02, r_hi = t_.r0(s) + 0.06;
     const double shift_lo = std::min(r_lo * sn, r_hi * sn), shift_hi = std::max(r_lo * sn, r_hi * sn);
@@ -559,7 +564,8 @@ class Searcher {
     Gap3 g;
     const int i = index(s);
     if (Y < t_.wheel_Y_min(s) || Y > t_.wheel_Y_max(s)) return g;
-    const double cf = std::cos(phi), sf = std::sin(phi), cp = std::cos(psi), sp = std::sin(psi);
+    const auto [cf, sf] = cos_sin(phi);
+    const auto [cp, sp] = cos_sin_psi(psi);
     const double ct = std::cos(th), st = std::sin(th);
     const WheelEval w = t_.wheel(s, Y, wh_[i]);
     const double A = st * sp + ct * sf * cp, At = ct * sp - st * sf * cp;
@@ -589,7 +595,8 @@ class Searcher {
     // Start on the rail: move Y so that the wheel point lies over the previous contact position u_target.
     {
       const int i = index(s);
-      const double cf = std::cos(phi), sf = std::sin(phi), cp = std::cos(psi), sp = std::sin(psi);
+      const auto [cf, sf] = cos_sin(phi);
+      const auto [cp, sp] = cos_sin_psi(psi);
       for (int k = 0; k < 4; ++k) {
         const WheelEval w = t_.wheel(s, Y, wh_[i]);
         const double A = std::sin(th) * sp + std::cos(th) * sf * cp;
@@ -759,7 +766,7 @@ class Searcher {
       if (prev->second) cs.push_back(*prev->second);
       for (auto& cd : cs) follow(s, cd, u, 0.0);
     }
-    scan(s, u, 0.0, fresh_);
+    scan(s, u, 0.0, fresh_, &cs);
     for (const auto& f : fresh_) {
       bool known = false;
       for (const auto& e : cs)
@@ -830,6 +837,18 @@ class Searcher {
   const WheelsetTrack& t_;
   SearchOptions o_;
   mutable std::array<profile::CurveHint, 2> wh_{}, rh_{};
+  struct CachedTrig {
+    double angle = kNaN, c = 1, s = 0;
+    std::pair<double, double> at(double a) {
+      if (a != angle) {
+        angle = a;
+        c = std::cos(a);
+        s = std::sin(a);
+      }
+      return {c, s};
+    }
+  };
+  mutable CachedTrig trig_phi_, trig_psi_;
   std::vector<double> wy_, wpy_, wpz_, wg_, my_, mg_, sy_, sg_;
   std::vector<std::size_t> cand_;
   std::vector<Cand> fresh_;
