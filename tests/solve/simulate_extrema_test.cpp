@@ -25,13 +25,13 @@ SimulationResult run(const std::string& file, std::vector<std::string> set, std:
 // (L/V), 1e-9 (y), 2e-7 (N) relative), and, at the events, through the cubic Hermite dense output the state at an
 // event comes from: its error grows with the step, which a coarse output lets grow (the flexible rails: see below).
 void expect_extrema_independent_of_output(const std::string& file, std::vector<std::string> set,
-                                          double LV_tolerance = 1e-4) {
+                                          double LV_tolerance = 1e-4, double y_tolerance = 1e-5) {
   std::vector<std::string> fine = set, coarse = set;
   fine.push_back("simulation.output_interval=0.002");
   coarse.push_back("simulation.output_interval=1.0");
   const SimulationResult a = run(file, fine), b = run(file, coarse);
   ASSERT_EQ(a.termination, b.termination);
-  EXPECT_NEAR(b.max_abs_y, a.max_abs_y, 1e-5 * a.max_abs_y);
+  EXPECT_NEAR(b.max_abs_y, a.max_abs_y, y_tolerance * a.max_abs_y);
   for (int w = 0; w < 2; ++w) {
     EXPECT_NEAR(b.max_LV[w], a.max_LV[w], LV_tolerance * a.max_LV[w]) << w;
     EXPECT_NEAR(b.min_N[w], a.min_N[w], 1e-4 * a.min_N[w]) << w;
@@ -46,9 +46,12 @@ TEST(Extrema, ThePaperRunAt30MetresPerSecondGivesTheSameExtremaAtAnyOutputInterv
 // On flexible rails the largest L/V is a flange strike's, set by the state at the event: with 1 s between outputs
 // it lies 1.6e-4 above the converged value (0.197984, from rtol 1e-10), 2.8e-5 with 0.5 s and within 6e-6 from
 // 0.3 s down to 1 ms. (ARKODE's default quartic dense output kept it within 1e-5, but gave samples of long steps
-// 15 um off in y and 0.047 in L/V on the paper's run: solve/integrator.cpp.)
+// 15 um off in y and 0.047 in L/V on the paper's run: solve/integrator.cpp.) Its max |y|, also a strike's, is
+// 8.3316448e-3 m converged (rtol 1e-10, atol 1e-13, at 2 ms, 0.3 s and 1 s between outputs, within 5e-10 m); at the
+// case's tolerances the 2 ms run gives 6.5e-8 m below that and the 1 s run 2.4e-8 above (a change of the
+// flange-back spacing by 1e-10 m moves it as much): 8e-6 of it either way, so two runs may differ by 2e-5.
 TEST(Extrema, TheFlexibleRailExampleGivesTheSameExtremaAtAnyOutputInterval) {
-  expect_extrema_independent_of_output("/cases/examples/flexible_rails.toml", {"simulation.end_time=2"}, 3e-4);
+  expect_extrema_independent_of_output("/cases/examples/flexible_rails.toml", {"simulation.end_time=2"}, 3e-4, 2e-5);
 }
 
 TEST(Extrema, TheMaximumLateralDisplacementIsTheFlangeClearanceInTheFlangeToFlangeCycle) {

@@ -635,8 +635,10 @@ class Searcher {
     return g.valid;
   }
 
-  /// Yawed pose following the branch of `base` (psi = 0 solution at the same y).
-  YawedState solve_yawed(const Solution& base, double psi) const {
+  /// Yawed pose following the branch of `base` (psi = 0 solution at the same y), starting from `near` (the pose at
+  /// a smaller yaw psi_near, extrapolated: phi and Y are even in psi, theta odd) where given.
+  YawedState solve_yawed(const Solution& base, double psi, const YawedState* near = nullptr,
+                         double psi_near = 0) const {
     YawedState st;
     double phi = base.phi;
     std::array<double, 2> Y{base.active[0].Y, base.active[1].Y}, th{};
@@ -644,6 +646,14 @@ class Searcher {
       const Gap& g = base.gap[index(s)];
       // First-order lead: tan(theta) ~ eta' psi (the rail slope at the contact).
       th[index(s)] = std::atan(g.r.d1 * std::sin(psi));
+    }
+    if (near && near->converged) {
+      const double q = psi / psi_near, q2 = q * q;
+      phi += q2 * (near->phi - base.phi);
+      for (int i = 0; i < 2; ++i) {
+        Y[i] += q2 * (near->Y[i] - Y[i]);
+        th[i] = q * near->theta[i];
+      }
     }
     std::array<Gap3, 2> g3;
     for (int it = 0; it < 40; ++it) {
@@ -672,6 +682,7 @@ class Searcher {
     st.z = -g3[0].G - t_.r0_mean();
     st.theta = th;
     st.r = {g3[0].rho, g3[1].rho};
+    st.Y = Y;
     return st;
   }
 
@@ -684,7 +695,7 @@ class Searcher {
   YawTerms yaw_terms(const Solution& base) const {
     YawTerms out;
     const double hs = o_.yaw_step;
-    const YawedState a = solve_yawed(base, hs), b = solve_yawed(base, 2 * hs);
+    const YawedState a = solve_yawed(base, hs), b = solve_yawed(base, 2 * hs, &a, hs);
     if (!a.converged || !b.converged) return out;
     auto rich = [&](double v0, double v1, double v2) { return (16 * (v1 - v0) - (v2 - v0)) / (6 * hs * hs); };
     out.z2 = rich(base.h - t_.r0_mean(), a.z, b.z);

@@ -63,6 +63,7 @@ struct YawedState {
   double z = 0, phi = 0;
   std::array<double, 2> theta{};  ///< [rad], positive ahead of bottom-dead-centre
   std::array<double, 2> r{};      ///< rolling radius at the contact [m]
+  std::array<double, 2> Y{};      ///< the contact's axial coordinate on the wheel [m]
   bool converged = false;
 };
 YawedState solve_yawed(const WheelsetTrack& track, double y, double psi, const SearchOptions& options = {});
