@@ -1217,33 +1217,36 @@ std::array<double, 2> flange_onset(const WheelsetTrack& track, const SearchOptio
       const double g = sol.second[i]->G;  // after finish(): relative to the seated wheelset
       return delta(sol) < thr ? g : -g;
     };
-    // Coarse march from march_from (from the centre when the wheel is on its flange there already), then the
-    // crossing within the last step.
-    double a = std::floor(std::max(march_from[i], 0.0) / pitch) * pitch;
-    Solution sa = solve(a);
-    if (a > 0 && !(delta(sa) < thr)) {
-      a = 0;
+    // Coarse march from `start` to the first step at or above the threshold angle (b; a and sa the step before).
+    double a = 0, b = kNaN;
+    Solution sa, sb;
+    auto march = [&](double start) {
       last = {};
+      a = start;
+      b = kNaN;
       sa = solve(a);
-    }
-    if (!(delta(sa) < thr)) {
-      if (sa.ok) out[i] = 0;  // on its flange already when centred
+      if (!(delta(sa) < thr)) return;
+      for (double y = a + pitch; y <= y_limit + 1e-12; y += pitch) {
+        const Solution sol = solve(y);
+        if (!sol.ok) return;
+        if (delta(sol) >= thr) {
+          b = y;
+          sb = sol;
+          return;
+        }
+        a = y;
+        sa = sol;
+      }
+    };
+    // From march_from, and from the centre where the wheel is not below the threshold angle there (on its flange,
+    // or past it) or no crossing follows.
+    const double from = std::floor(std::max(march_from[i], 0.0) / pitch) * pitch;
+    march(from);
+    if (std::isnan(b) && from > 0) march(0.0);
+    if (std::isnan(b)) {
+      if (a == 0 && sa.ok && !(delta(sa) < thr)) out[i] = 0;  // on its flange already when centred
       continue;
     }
-    Solution sb;
-    double b = kNaN;
-    for (double y = a + pitch; y <= y_limit + 1e-12; y += pitch) {
-      const Solution sol = solve(y);
-      if (!sol.ok) break;
-      if (delta(sol) >= thr) {
-        b = y;
-        sb = sol;
-        break;
-      }
-      a = y;
-      sa = sol;
-    }
-    if (std::isnan(b)) continue;
     // A jump to the flange: the root of the separation (smooth on either side, where Brent's interpolation
     // converges in a few solves; delta itself jumps there). A jump that lands below the threshold angle leaves the
     // rest of the rise to the search on delta.

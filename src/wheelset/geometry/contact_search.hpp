@@ -69,9 +69,9 @@ struct YawedState {
 YawedState solve_yawed(const WheelsetTrack& track, double y, double psi, const SearchOptions& options = {});
 
 /// Flange-contact onset y on each side [m] (the first y where the active contact angle reaches the threshold),
-/// found without building a table: a march in 0.5 mm steps of |y| from march_from (left, right; from the centre
-/// where the wheel is not below the threshold angle there), then the crossing to 1e-10 m. [left (> 0), right
-/// (< 0)]; NaN if not reached within +-y_limit.
+/// found without building a table: a march in 0.5 mm steps of |y| from march_from (left, right; again from the
+/// centre where the wheel is not below the threshold angle there or no crossing follows), then the crossing to
+/// 1e-10 m. [left (> 0), right (< 0)]; NaN if not reached within +-y_limit.
 std::array<double, 2> flange_onset(const WheelsetTrack& track, const SearchOptions& options = {},
                                    double y_limit = 0.030, std::array<double, 2> march_from = {0.0, 0.0});
 
