@@ -21,8 +21,9 @@ constexpr std::array<Side, 2> kSides{Side::left, Side::right};
 
 // Where the contact angle delta(x) first reaches `threshold` between a (below it, delta(a) = da) and b (at or
 // above, delta(b) = db), to 1e-10 m: Brent's method on delta - threshold (a NaN, a failed solve, counts as below).
-// delta is smooth within a contact branch, where the interpolation needs ~8 solves against bisection's ~23 from
-// half a millimetre; across a contact jump Brent's bracket closes on the jump as bisection's would.
+// Its interpolation converges in a few solves where delta is smooth (bisection from half a millimetre takes 23);
+// across a contact jump its bracket closes on the jump as bisection's would, no faster (25 solves on the paper's
+// jump: flange_onset finds a jump by the second contact's separation instead).
 template <class Delta>
 double onset_between(Delta&& delta, double a, double b, double da, double db, double threshold) {
   auto g = [&](double x) {
@@ -1256,18 +1257,15 @@ std::array<double, 2> flange_onset(const WheelsetTrack& track, const SearchOptio
         const double v = separation(solve(y));
         return std::isnan(v) ? ja : v;  // no second contact: taken as before the jump
       };
-      const auto r = core::brent(g, a, b, ja, jb, 1e-10, 60);
-      if (r.bracketed && std::isfinite(r.fx)) {
-        const double past = std::min(r.x + 1e-10, b);
-        const Solution sp = solve(past);
-        if (delta(sp) >= thr) {
-          out[i] = dir * r.x;
-          continue;
-        }
-        if (sp.ok) {
-          a = past;
-          sa = sp;
-        }
+      const double x = core::brent(g, a, b, ja, jb, 1e-10, 60).x, past = std::min(x + 1e-10, b);
+      const Solution sp = solve(past);
+      if (delta(sp) >= thr) {
+        out[i] = dir * x;
+        continue;
+      }
+      if (sp.ok) {
+        a = past;
+        sa = sp;
       }
     }
     out[i] = dir * onset_between([&](double y) { return delta(solve(y)); }, a, b, delta(sa), delta(sb), thr);
