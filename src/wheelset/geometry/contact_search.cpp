@@ -72,14 +72,18 @@ class Searcher {
 
   /// cos and sin of a roll (of a yaw), remembered for the next call: a refinement or a scan asks for one angle
   /// again and again (the same numbers as computing them each time).
-  std::pair<double, double> cos_sin(double phi) const { return trig_phi_.at(phi); }
-  std::pair<double, double> cos_sin_psi(double psi) const { return trig_psi_.at(psi); }
+  struct Trig {
+    double c, s;
+  };
+  Trig cos_sin(double phi) const { return trig_phi_.at(phi); }
+  Trig cos_sin_psi(double psi) const { return trig_psi_.at(psi); }
 
   Gap gap(Side s, double Y, double y, double phi) const {
     Gap g;
     const int i = index(s);
     if (Y < t_.wheel_Y_min(s) || Y > t_.wheel_Y_max(s)) return g;
-    const auto [c, sn] = cos_sin(phi);
+    const Trig roll = cos_sin(phi);
+    const double c = roll.c, sn = roll.s;
     const WheelEval w = t_.wheel(s, Y, wh_[i]);
     const double Py = y + Y * c + w.rho * sn;
     if (!t_.rail_contains(s, Py)) return g;
@@ -111,7 +115,8 @@ class Searcher {
 
   /// Valid axial range of wheel s at pose (y, phi): wheel domain intersected with P_y inside the rail domain.
   bool valid_range(Side s, double y, double phi, double& lo, double& hi) const {
-    const auto [c, sn] = cos_sin(phi);
+    const Trig roll = cos_sin(phi);
+    const double c = roll.c, sn = roll.s;
     const int i = index(s);
     const double wlo = t_.wheel_Y_min(s), whi = t_.wheel_Y_max(s);
     auto py = [&](double Y) { return y + Y * c + t_.wheel(s, Y, wh_[i]).rho * sn; };
@@ -146,7 +151,8 @@ class Searcher {
     out.clear();
     const auto& ws = t_.wheel_samples(s);
     const auto& rs = t_.rail_samples(s);
-    const auto [c, sn] = cos_sin(phi);
+    const Trig roll = cos_sin(phi);
+    const double c = roll.c, sn = roll.s;
     // Wheel samples over the rail (P_y = y + Y c + rho s with rho within r0 - 0.02 .. r0 + 0.06 m), 2 mm margin.
     const double r_lo = t_.r0(s) - 0.02, r_hi = t_.r0(s) + 0.06;
     const double shift_lo = std::min(r_lo * sn, r_hi * sn), shift_hi = std::max(r_lo * sn, r_hi * sn);
@@ -565,8 +571,10 @@ class Searcher {
     Gap3 g;
     const int i = index(s);
     if (Y < t_.wheel_Y_min(s) || Y > t_.wheel_Y_max(s)) return g;
-    const auto [cf, sf] = cos_sin(phi);
-    const auto [cp, sp] = cos_sin_psi(psi);
+    const Trig roll = cos_sin(phi);
+    const double cf = roll.c, sf = roll.s;
+    const Trig yaw = cos_sin_psi(psi);
+    const double cp = yaw.c, sp = yaw.s;
     const double ct = std::cos(th), st = std::sin(th);
     const WheelEval w = t_.wheel(s, Y, wh_[i]);
     const double A = st * sp + ct * sf * cp, At = ct * sp - st * sf * cp;
@@ -596,8 +604,10 @@ class Searcher {
     // Start on the rail: move Y so that the wheel point lies over the previous contact position u_target.
     {
       const int i = index(s);
-      const auto [cf, sf] = cos_sin(phi);
-      const auto [cp, sp] = cos_sin_psi(psi);
+      const Trig roll = cos_sin(phi);
+      const double cf = roll.c, sf = roll.s;
+      const Trig yaw = cos_sin_psi(psi);
+      const double cp = yaw.c, sp = yaw.s;
       for (int k = 0; k < 4; ++k) {
         const WheelEval w = t_.wheel(s, Y, wh_[i]);
         const double A = std::sin(th) * sp + std::cos(th) * sf * cp;
@@ -850,14 +860,14 @@ class Searcher {
   SearchOptions o_;
   mutable std::array<profile::CurveHint, 2> wh_{}, rh_{};
   struct CachedTrig {
-    double angle = kNaN, c = 1, s = 0;
-    std::pair<double, double> at(double a) {
+    double angle = kNaN;
+    Trig cs{1, 0};
+    Trig at(double a) {
       if (a != angle) {
         angle = a;
-        c = std::cos(a);
-        s = std::sin(a);
+        cs = {std::cos(a), std::sin(a)};
       }
-      return {c, s};
+      return cs;
     }
   };
   mutable CachedTrig trig_phi_, trig_psi_;
