@@ -1290,20 +1290,21 @@ ClearanceResult spacing_for_clearance(const SetupInput& input, double clearance,
   // touches on its flanges (or cannot be placed) has clearance 0; one whose onset lies beyond the search limit has
   // at least that limit.
   const double y_limit = std::max(0.03, 3 * clearance);
-  // The onsets of the last spacing evaluated: a change of the spacing by dB moves each wheel by dB / 2 against its
-  // rail, so the next march starts 1 mm more than that short of the last onset instead of at the centre (the
-  // march verifies that the wheel is below the flange angle there, or starts again from the centre).
-  double last_spacing = kNaN;
-  std::array<double, 2> last_on{kNaN, kNaN};
-  std::vector<std::pair<double, std::array<double, 2>>> seen;  // (spacing, onsets): the root's are reported
+  // The spacings evaluated with their onsets (the root's are reported). A change of the spacing by dB moves each
+  // wheel by dB / 2 against its rail, so the next march starts 1 mm more than that short of the last onset instead
+  // of at the centre (the march verifies that the wheel is below the flange angle there, or starts again from the
+  // centre).
+  std::vector<std::pair<double, std::array<double, 2>>> seen;
   auto onset_error = [&](double spacing, std::array<double, 2>& on) {
     SetupInput in = input;
     in.flange_back_spacing = spacing;
     ++res.evaluations;
     std::array<double, 2> from{0.0, 0.0};
-    for (int i = 0; i < 2; ++i)
-      if (std::isfinite(last_on[i]) && std::isfinite(last_spacing))
-        from[i] = std::abs(last_on[i]) - 0.5 * std::abs(spacing - last_spacing) - 1e-3;
+    if (!seen.empty()) {
+      const auto& [last_spacing, last_on] = seen.back();
+      for (int i = 0; i < 2; ++i)
+        if (std::isfinite(last_on[i])) from[i] = std::abs(last_on[i]) - 0.5 * std::abs(spacing - last_spacing) - 1e-3;
+    }
     try {
       const WheelsetTrack t(in);
       on = flange_onset(t, options, y_limit, from);
@@ -1311,8 +1312,6 @@ ClearanceResult spacing_for_clearance(const SetupInput& input, double clearance,
       on = {0.0, 0.0};
       return -clearance;
     }
-    last_spacing = spacing;
-    last_on = on;
     seen.emplace_back(spacing, on);
     const double l = std::isnan(on[0]) ? y_limit : on[0], r = std::isnan(on[1]) ? y_limit : -on[1];
     return 0.5 * (l + r) - clearance;
