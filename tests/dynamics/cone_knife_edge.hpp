@@ -57,7 +57,7 @@ class ConeOnKnifeEdges final : public dynamics::GeometrySource {
 
   /// Each rail on its own: the knife edges at relative displacements u_L, u_R (exact for flexible rails).
   void at_relative(double u_left, double u_right, double psi, dynamics::RelativeConstraint& g, int = -1,
-                   double = 0) const override {
+                   double = 0, const dynamics::HeldBranches* = nullptr) const override {
     const double h[3] = {1e-5, 1e-5, 1e-4};  // steps in u_L, u_R [m] and psi [rad]
     const double q0[3] = {u_left, u_right, psi};
     auto eval = [&](double du, double dv, double dp, double& z, double& phi) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -189,9 +190,9 @@ class RigidOnly final : public GeometrySource {
 class PerSideSolveFails final : public GeometrySource {
  public:
   void at(double y, double psi, ConstraintGeometry& out) const override { cone_.at(y, psi, out); }
-  void at_relative(double uL, double uR, double psi, RelativeConstraint& out, int fixed_side,
-                   double fixed_y) const override {
-    GeometrySource::at_relative(uL, uR, psi, out, fixed_side, fixed_y);
+  void at_relative(double uL, double uR, double psi, RelativeConstraint& out, int fixed_side, double fixed_y,
+                   const HeldBranches* held) const override {
+    GeometrySource::at_relative(uL, uR, psi, out, fixed_side, fixed_y, held);
     out.converged = false;
   }
   GeometryLimits limits() const override { return {}; }
@@ -230,21 +231,25 @@ TEST(WheelsetModelSlow, FlexibleRailsFromTheRigidConstraintNearlyConserveEnergy)
   EXPECT_LT(flexible_energy_drift(std::make_shared<RigidOnly>(cone())), 1e-4);
 }
 
-// The cone with declared contact jumps at +-1 mm where the geometry has none: the crossings are events with a
+// The cone with declared contact jumps at +-y_j where the geometry has none: the crossings are events with a
 // plastic impact onto "the other side", which here is the same constraint, so nothing may change.
 class ConeWithFalseJumps final : public GeometrySource {
  public:
+  ConeWithFalseJumps(std::vector<double> left = {0.001}, std::vector<double> right = {-0.001})
+      : jumps_{std::move(left), std::move(right)} {}
   void at(double y, double psi, ConstraintGeometry& out) const override { cone_.at(y, psi, out); }
   GeometryLimits limits() const override {
     GeometryLimits l;
-    l.other_jumps[0] = {0.001};
-    l.other_jumps[1] = {-0.001};
+    l.other_jumps[0] = jumps_[0];
+    l.other_jumps[1] = jumps_[1];
     return l;
   }
+  const std::vector<double>& jumps(int side) const override { return jumps_[side]; }
   double nominal_radius() const override { return r0; }
 
  private:
   test::ConeOnKnifeEdges cone_{lambda, r0, a0};
+  std::vector<double> jumps_[2];
 };
 
 TEST(WheelsetModelSlow, CrossingAContactJumpOfASmoothConstraintChangesNothing) {
@@ -259,6 +264,27 @@ TEST(WheelsetModelSlow, CrossingAContactJumpOfASmoothConstraintChangesNothing) {
   double d = 0;
   for (std::size_t k = 0; k < a.size(); ++k) d = std::max(d, std::abs(a[k].x[kY] - b[k].x[kY]));
   EXPECT_LT(d, 1e-6);  // the integrator's restarts at the crossings change the error, not the motion
+}
+
+TEST(WheelsetModelSlow, AJumpCrossedAndRecrossedWithinOneStepIsLocated) {
+  // The growing hunting motion on the cone at 20 m/s (peaks of y 4.7, 5.6 and 6.6 mm in 2 s from 4 mm) at the
+  // default tolerances, with a declared jump 20 nm below its first peak: the motion spends 0.7 ms beyond it, the
+  // steps there take 3 ms, and the event function is negative at both ends of the step that holds the excursion.
+  // The step is taken back (solve::OdeSystem::retry_step) and both crossings are located (without it, 4 of 6).
+  const solve::InitialState s0{0.004, 0, 0.001, 0, 0};
+  auto simulate = [&](const WheelsetModel& m, double end, double dt, std::vector<double>* y) {
+    solve::SimulationOptions o;  // the default integrator options
+    o.end_time = end;
+    o.output_interval = dt;
+    return solve::simulate(m, s0, o, [&](const solve::Sample& s) { if (y) y->push_back(s.x[kY]); });
+  };
+  std::vector<double> y;
+  simulate(WheelsetModel(table1(20), cone()), 0.2, 1e-5, &y);  // the first peak, at 0.076 s (the next at 0.87 s)
+  const double first_peak = *std::max_element(y.begin(), y.end());
+  const WheelsetModel jumps(table1(20),
+                            std::make_shared<ConeWithFalseJumps>(std::vector{first_peak - 2e-8}, std::vector<double>{}));
+  const solve::SimulationResult r = simulate(jumps, 2.0, 0.01, nullptr);
+  EXPECT_EQ(r.tread_jumps, 6);  // in and out at each of the three peaks
 }
 
 TEST(WheelsetModelSlow, StiffFlexibleRailsApproachRigidRails) {

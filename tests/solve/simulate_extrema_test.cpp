@@ -22,8 +22,7 @@ SimulationResult run(const std::string& file, std::vector<std::string> set, std:
 // The extrema come from every accepted step (its end and midpoint) and every event, so a coarse output interval
 // does not lose them. The runs differ through the output evaluations' effect on the normal-force iteration's
 // starting guesses, and so on the steps, i.e. within the integration tolerance (the paper's run: measured 2e-6
-// (L/V), 1e-9 (y), 2e-7 (N) relative), and, at the events, through the cubic Hermite dense output the state at an
-// event comes from: its error grows with the step, which a coarse output lets grow (the flexible rails: see below).
+// (L/V), 1e-9 (y), 2e-7 (N) relative).
 void expect_extrema_independent_of_output(const std::string& file, std::vector<std::string> set,
                                           double LV_tolerance = 1e-4, double y_tolerance = 1e-5) {
   std::vector<std::string> fine = set, coarse = set;
@@ -43,15 +42,13 @@ TEST(Extrema, ThePaperRunAt30MetresPerSecondGivesTheSameExtremaAtAnyOutputInterv
   expect_extrema_independent_of_output("/cases/haque1996/cg_load.toml", {});
 }
 
-// On flexible rails the largest L/V is a flange strike's, set by the state at the event: with 1 s between outputs
-// it lies 1.6e-4 above the converged value (0.197984, from rtol 1e-10), 2.8e-5 with 0.5 s and within 6e-6 from
-// 0.3 s down to 1 ms. (ARKODE's default quartic dense output kept it within 1e-5, but gave samples of long steps
-// 15 um off in y and 0.047 in L/V on the paper's run: solve/integrator.cpp.) Its max |y|, also a strike's, is
-// 8.3316448e-3 m converged (rtol 1e-10, atol 1e-13, at 2 ms, 0.3 s and 1 s between outputs, within 5e-10 m); at the
-// case's tolerances the 2 ms run gives 6.5e-8 m below that and the 1 s run 2.4e-8 above (a change of the
-// flange-back spacing by 1e-10 m moves it as much): 8e-6 of it either way, so two runs may differ by 2e-5.
+// On flexible rails the largest L/V and max |y| are a flange strike's, set by the state at the event. With the
+// contacts held on their branches (docs/model.md §5.7) the steps that reach a strike no longer shrink onto it, and
+// the output interval moves them by less than 1e-7 (measured at 2 ms, 0.3 s, 0.5 s and 1 s: max |y| 8.3316410e-3 m
+// at each, 8.331645e-3 m converged at rtol 1e-10; max L/V 0.19794179-80). Before, with 1 s between outputs the
+// L/V lay 1.6e-4 above its converged value and max |y| 2.4e-8 m above, the 2 ms run's 6.5e-8 m below.
 TEST(Extrema, TheFlexibleRailExampleGivesTheSameExtremaAtAnyOutputInterval) {
-  expect_extrema_independent_of_output("/cases/examples/flexible_rails.toml", {"simulation.end_time=2"}, 3e-4, 2e-5);
+  expect_extrema_independent_of_output("/cases/examples/flexible_rails.toml", {"simulation.end_time=2"});
 }
 
 TEST(Extrema, TheMaximumLateralDisplacementIsTheFlangeClearanceInTheFlangeToFlangeCycle) {

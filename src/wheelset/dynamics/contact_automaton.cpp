@@ -41,16 +41,21 @@ ContactAutomaton::ContactAutomaton(const WheelsetModel& model, Options options)
   memory_.N[2] = 0;
 }
 
+void ContactAutomaton::hold(double t, const double* x) {
+  const double p[2] = {model_.contact_position(0, t, x), model_.contact_position(1, t, x)};
+  held_ = model_.geometry().branches_at(p);
+}
+
 bool ContactAutomaton::evaluate(double t, const double* x, double* dxdt, Evaluation& e) {
   ++evaluations_;
-  const bool ok = model_.evaluate(t, x, dxdt, e, memory_, mode_);
+  const bool ok = model_.evaluate(t, x, dxdt, e, memory_, mode_, held());
   iterations_ += e.iterations;
   return ok;
 }
 
 bool ContactAutomaton::evaluate_aside(double t, const double* x, double* dxdt, Evaluation& e) const {
   NormalForceMemory memory = memory_;
-  return model_.evaluate(t, x, dxdt, e, memory, mode_);
+  return model_.evaluate(t, x, dxdt, e, memory, mode_, held());
 }
 
 int ContactAutomaton::num_witnesses() const {
@@ -80,26 +85,16 @@ void ContactAutomaton::witnesses(double t, const double* x, bool ok, const Evalu
     for (double yj : lim_.other_jumps[w]) g[i++] = single ? (w == 0 ? pL : pR) - yj : 1.0;
 }
 
-bool ContactAutomaton::at_jump(const Evaluation& e) const {
-  if (mode_ != ContactMode::single) return false;
-  for (int w : {0, 1}) {
-    const double p = e.g.sample_y[w];
-    if (std::abs(p - flange_onset(w)) < 1e-6) return true;
-    for (double yj : lim_.other_jumps[w])
-      if (std::abs(p - yj) < 1e-6) return true;
-  }
-  return false;
-}
-
-// Places wheel k's contact exactly at (or just beside) its jump at y_jump: side +1 the flange side (larger s y),
-// -1 the tread side, 0 on it.
-void ContactAutomaton::place_at(double t, std::vector<double>& x, int k, double y_jump, double side) const {
+// Places wheel k's contact exactly at (or just beside) its jump at y_jump, and holds the contacts on the branches
+// they are then on: side +1 the flange side (larger s y), -1 the tread side, 0 on it (held on the flange side).
+void ContactAutomaton::place_at(double t, std::vector<double>& x, int k, double y_jump, double side) {
   const double target = y_jump + side * core::side_sign(core::side_of(k)) * 1e-9;
   for (int it = 0; it < 20; ++it) {
     const double miss = target - model_.contact_position(k, t, x.data());
     x[kY] += miss;
     if (std::abs(miss) < 1e-13) break;
   }
+  hold(t, x.data());
 }
 
 // Wheel k moving outwards relative to its rail (towards its flange).
@@ -198,14 +193,10 @@ ContactAutomaton::Reset ContactAutomaton::on_event(double t, std::vector<double>
 ContactAutomaton::Reset ContactAutomaton::on_event_single(double t, std::vector<double>& x,
                                                           const std::vector<int>& fired) {
   auto f = [&](int i) { return fired[static_cast<std::size_t>(i)]; };
-  const bool normal_fired = f(index(Witness::normal_left)) != 0 || f(index(Witness::normal_right)) != 0;
   bool jumped = false;
-  // A normal force jumps with the contact at y_f, so its root may be found a hair before u reaches y_f: a root of
-  // N next to a jump is the jump.
   for (int w : {0, 1}) {
     const int jump = index(w == 0 ? Witness::jump_left : Witness::jump_right);
-    const bool near_jump = normal_fired && std::abs(model_.contact_position(w, t, x.data()) - flange_onset(w)) < 1e-6;
-    if (f(jump) == 0 && !near_jump) continue;
+    if (f(jump) == 0) continue;
     jumped = true;
     if (f(jump) > 0) record(t, EventKind::flange_contact_begin, w);
     if (Reset r = strike(t, x, w); r.stop != Reset::Stop::none) return r;
@@ -215,8 +206,7 @@ ContactAutomaton::Reset ContactAutomaton::on_event_single(double t, std::vector<
   for (int w : {0, 1})
     for (double yj : lim_.other_jumps[w]) {
       if (mode_ != ContactMode::single) break;
-      const bool near_jump = f(w) != 0 && std::abs(model_.contact_position(w, t, x.data()) - yj) < 1e-6;
-      if (f(i++) == 0 && !near_jump) continue;
+      if (f(i++) == 0) continue;
       jumped = true;
       ++tread_jumps_;
       if (!model_.config().contact.jump_impact) {

@@ -62,7 +62,13 @@ class ContactAutomaton {
   ContactAutomaton(const WheelsetModel& model, Options options);
 
   ContactMode mode() const { return mode_; }
-  /// Evaluates the model in the current mode, carrying the normal-force memory from one evaluation to the next.
+  /// Holds each wheel's contact on the branch of the contact geometry where it lies at (t, x) (HeldBranches): in
+  /// single contact the evaluations continue that branch smoothly beyond its jumps, which are crossed only by their
+  /// events. Called at the start of a run; the resets call it wherever they place a contact.
+  void hold(double t, const double* x);
+  /// The branches held in single contact (none in two-point contact).
+  const HeldBranches* held() const { return mode_ == ContactMode::single ? &held_ : nullptr; }
+  /// Evaluates the model in the current mode (and held branches), carrying the normal-force memory from one evaluation to the next.
   bool evaluate(double t, const double* x, double* dxdt, Evaluation& e);
   /// The same without touching the memory (points that the integration does not see).
   bool evaluate_aside(double t, const double* x, double* dxdt, Evaluation& e) const;
@@ -70,9 +76,6 @@ class ContactAutomaton {
   int num_witnesses() const;
   /// The witnesses at (t, x), from the evaluation e there (ok: e is valid; otherwise the memory's normal forces).
   void witnesses(double t, const double* x, bool ok, const Evaluation& e, double* g) const;
-  /// Whether the evaluation lies at a contact jump (single contact, a contact within 1 um of one of its jumps):
-  /// the state located at a jump's root is already past it, with the other side's contact and no impact.
-  bool at_jump(const Evaluation& e) const;
   /// The reset maps for the witnesses that fired at t (fired[i]: +1 rising, -1 falling, 0 not): x changes
   /// (placement at the jump, impact velocities), the mode may change, the events are recorded.
   Reset on_event(double t, std::vector<double>& x, const std::vector<int>& fired);
@@ -92,7 +95,7 @@ class ContactAutomaton {
 
  private:
   double flange_onset(int k) const { return k == 0 ? lim_.flange_onset_left : lim_.flange_onset_right; }
-  void place_at(double t, std::vector<double>& x, int k, double y_jump, double side) const;
+  void place_at(double t, std::vector<double>& x, int k, double y_jump, double side);
   bool outward(double t, const std::vector<double>& x, int k) const;
   void cross_without_impulse(double t, std::vector<double>& x, int k, double y_jump);
   Reset strike(double t, std::vector<double>& x, int k);
@@ -104,6 +107,7 @@ class ContactAutomaton {
   Options opt_;
   GeometryLimits lim_;
   ContactMode mode_ = ContactMode::single;
+  HeldBranches held_;
   NormalForceMemory memory_;
   std::vector<double> dx_;
   Evaluation probe_;

@@ -130,7 +130,7 @@ RelativeConstraint combine_sides(const ConstraintGeometry& L, const ConstraintGe
 }
 
 void GeometrySource::at_relative(double u_left, double u_right, double psi, RelativeConstraint& out,
-                                 int fixed_side, double fixed_y) const {
+                                 int fixed_side, double fixed_y, const HeldBranches* held) const {
   const double r = nominal_radius();
   const double u[2] = {u_left, u_right};
   double y[2] = {u_left, u_right};
@@ -149,7 +149,7 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
       const double target = u[i] + r * phi;
       const core::RootResult p = core::safeguarded_newton(
           [&](double yi, double& d) {
-            const core::Eval3 roll = side_roll(i, yi, y[1 - i], psi);
+            const core::Eval3 roll = side_roll(i, yi, y[1 - i], psi, held);
             d = 1 + r * roll.d1;
             return yi + r * roll.f - target;
           },
@@ -157,7 +157,7 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
       converged = converged && p.converged;
       y[i] = p.x;
     }
-    side_sample(i, y[i], y[1 - i], psi, s[i], whole);
+    side_sample(i, y[i], y[1 - i], psi, s[i], whole, held);
   };
   // The iterations combine the roll and its gradient alone; the last, at the solution, the whole constraint.
   auto residual = [&](double phi, double& dG) {
@@ -178,8 +178,8 @@ void GeometrySource::at_relative(double u_left, double u_right, double psi, Rela
       if (i != fixed_side) dG -= roll_q[i] * r / (1 + r * s[i].phi_y);
     return phi - roll;
   };
-  side_sample(0, y[0], y[1], psi, s[0], false);
-  side_sample(1, y[1], y[0], psi, s[1], false);
+  side_sample(0, y[0], y[1], psi, s[0], false, held);
+  side_sample(1, y[1], y[0], psi, s[1], false, held);
   const core::RootResult roll = core::safeguarded_newton(residual, combined_roll<false>(s[0], s[1]).f, 1e-4, 1e-14);
   double dG = 0;
   converged = true;
@@ -256,53 +256,87 @@ core::Eval3 GeometrySource::roll_at(double y, double psi) const {
 
 namespace {
 
-constexpr double kInside = 1e-10;  // [m] off the other wheel's jump, on the branch of its sample
+// The branch (lo, hi) between consecutive jumps J (ascending) that holds y; at a jump itself the outer one, as at()
+// takes it.
+void branch_of(const std::vector<double>& J, double y, double& lo, double& hi) {
+  const auto above = y < 0 ? std::lower_bound(J.begin(), J.end(), y) : std::upper_bound(J.begin(), J.end(), y);
+  lo = above == J.begin() ? -HUGE_VAL : *(above - 1);
+  hi = above == J.end() ? HUGE_VAL : *above;
+}
 
-// Where side_sample() takes wheel i's sample at y when the other wheel's sample is at y_other: y itself (returns
-// false) or, beyond a jump of the other wheel, the point b inside the other sample's branch (returns true).
-bool off_branch(const std::vector<double>& other_jumps, double y, double y_other, double& b) {
-  const std::vector<double>& J = other_jumps;
-  // The other wheel's branch (lo, hi) at y_other; at a jump itself the outer one, as at() takes it.
-  const auto above = y_other < 0 ? std::lower_bound(J.begin(), J.end(), y_other)
-                                 : std::upper_bound(J.begin(), J.end(), y_other);
-  const double lo = above == J.begin() ? -HUGE_VAL : *(above - 1), hi = above == J.end() ? HUGE_VAL : *above;
+// Where a sample held on the branch (lo, hi) is taken for y: y itself (returns false) or, beyond an end, the point
+// b kJumpSide inside it (returns true).
+bool off_branch(double lo, double hi, double y, double& b) {
   if (y > lo && y < hi) return false;
-  b = y <= lo ? lo + kInside : hi - kInside;
+  b = y <= lo ? lo + GeometrySource::kJumpSide : hi - GeometrySource::kJumpSide;
   return true;
 }
 
-}  // namespace
+// The branch wheel i's sample is held on: the other wheel's branch at its sample y_other, or both wheels' held ones.
+bool side_off_branch(const GeometrySource& geo, int i, double y, double y_other, const HeldBranches* held,
+                     double& b) {
+  double lo = 0, hi = 0;
+  if (held) {
+    lo = std::max(held->lo[0], held->lo[1]);
+    hi = std::min(held->hi[0], held->hi[1]);
+  } else {
+    branch_of(geo.jumps(1 - i), y_other, lo, hi);
+  }
+  return off_branch(lo, hi, y, b);
+}
 
-void GeometrySource::side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& g,
-                                 bool whole) const {
-  double b = y;
-  const bool off = off_branch(jumps(1 - i), y, y_other, b);
-  if (whole) at(b, psi, g);
-  else shape_at(b, psi, g);
-  if (!off) return;
-  const double d = y - b;
-  // In y to second order; the yaw partials to first order (their y-derivatives beyond z_ypsi are not known).
+// The second-order Taylor expansion of a sample taken at b, to b + d: z and phi in y to second order, the yaw
+// partials to first order (their y-derivatives beyond z_ypsi are not known), and the contact data of wheel `wheel`
+// (-1: both) linearly.
+void continue_sample(ConstraintGeometry& g, double d, int wheel) {
   g.z += (g.z_y + 0.5 * g.z_yy * d) * d;
   g.z_y += g.z_yy * d;
   g.z_psi += g.z_ypsi * d;
   g.phi += (g.phi_y + 0.5 * g.phi_yy * d) * d;
   g.phi_y += g.phi_yy * d;
   g.phi_psi += g.phi_ypsi * d;
-  WheelContact& w = g.wheel[i];
-  w.r += w.r_y * d;
-  w.delta += w.delta_y * d;
-  w.axial += w.axial_y * d;
+  for (int i = 0; i < 2; ++i) {
+    if (wheel >= 0 && i != wheel) continue;
+    WheelContact& w = g.wheel[i];
+    w.r += w.r_y * d;
+    w.delta += w.delta_y * d;
+    w.axial += w.axial_y * d;
+  }
 }
 
-core::Eval3 GeometrySource::side_roll(int i, double y, double y_other, double psi) const {
+}  // namespace
+
+void GeometrySource::side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& g, bool whole,
+                                 const HeldBranches* held) const {
   double b = y;
-  const bool off = off_branch(jumps(1 - i), y, y_other, b);
+  const bool off = side_off_branch(*this, i, y, y_other, held, b);
+  if (whole) at(b, psi, g);
+  else shape_at(b, psi, g);
+  if (off) continue_sample(g, y - b, i);
+}
+
+core::Eval3 GeometrySource::side_roll(int i, double y, double y_other, double psi, const HeldBranches* held) const {
+  double b = y;
+  const bool off = side_off_branch(*this, i, y, y_other, held, b);
   core::Eval3 p = roll_at(b, psi);
   if (!off) return p;
   const double d = y - b;
-  p.f += (p.d1 + 0.5 * p.d2 * d) * d;  // as side_sample()
+  p.f += (p.d1 + 0.5 * p.d2 * d) * d;  // as continue_sample()
   p.d1 += p.d2 * d;
   return p;
+}
+
+void GeometrySource::held_at(double y, double psi, const HeldBranches& held, ConstraintGeometry& g) const {
+  double b = y;
+  const bool off = off_branch(std::max(held.lo[0], held.lo[1]), std::min(held.hi[0], held.hi[1]), y, b);
+  at(b, psi, g);
+  if (off) continue_sample(g, y - b, -1);
+}
+
+HeldBranches GeometrySource::branches_at(const double p[2]) const {
+  HeldBranches h;
+  for (int k = 0; k < 2; ++k) branch_of(jumps(k), p[k], h.lo[k], h.hi[k]);
+  return h;
 }
 
 const std::vector<double>& GeometrySource::jumps(int) const {

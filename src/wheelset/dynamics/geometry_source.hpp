@@ -77,6 +77,16 @@ struct GeometryLimits {
   std::vector<double> other_jumps[2];
 };
 
+/// The branch of the rigid constraint each wheel's contact is held on in single contact (docs/model.md §5.7): wheel
+/// k's contact position p_k between two consecutive jumps of that wheel, lo[k] < p_k < hi[k] (infinite: no jump
+/// that way). Beyond its ends the constraint continues its branch by the second-order Taylor expansion from the end
+/// (as side_sample does beyond the other wheel's jumps), so that a step reaching a jump sees no jump of the
+/// right-hand side: the jump is an event, located on the step, and its reset moves the contact across.
+struct HeldBranches {
+  double lo[2] = {-GeometryLimits::none, -GeometryLimits::none};
+  double hi[2] = {GeometryLimits::none, GeometryLimits::none};
+};
+
 class GeometrySource {
  public:
   /// A contact held at a jump y_j is sampled at y_j -/+ kJumpSide, on the tread's and on the flange's branch.
@@ -98,8 +108,16 @@ class GeometrySource {
   /// differentiation. A sample beyond a jump of the other wheel (out of the branch on which the other wheel's own
   /// sample lies) continues the rigid constraint by its second-order Taylor expansion from that jump (side_sample).
   /// `fixed_side` >= 0 holds that side's sample at `fixed_y` (two-point contact at a jump).
+  /// `held`: each free sample kept on its held branch (and on the other wheel's), continued beyond it as above.
   virtual void at_relative(double u_left, double u_right, double psi, RelativeConstraint& out, int fixed_side = -1,
-                           double fixed_y = 0) const;
+                           double fixed_y = 0, const HeldBranches* held = nullptr) const;
+  /// The rigid constraint at y with the contacts held on `held`: at(y, psi) where y lies inside both wheels' held
+  /// branches, else the Taylor expansion of at() from the nearer end of them (taken kJumpSide inside, on the held
+  /// side), with both wheels' contact data continued linearly.
+  void held_at(double y, double psi, const HeldBranches& held, ConstraintGeometry& out) const;
+  /// The branch of wheel k's jumps (jumps(k)) that holds its contact position p_k: at a jump itself the outer one,
+  /// as at() takes it.
+  HeldBranches branches_at(const double p[2]) const;
   /// Every contact jump of wheel `side` (0 left, 1 right) on the rigid constraint, ascending [m]: its flange onset
   /// and its other jumps. None by default. at_relative keeps a wheel's sample on the other wheel's branch.
   virtual const std::vector<double>& jumps(int side) const;
@@ -112,9 +130,11 @@ class GeometrySource {
   /// the rigid constraint holds the other wheel on the wrong branch: its kinks (and, with yaw, steps of the yaw
   /// terms) are not wheel i's.
   /// `whole` false: from shape_at(), what at_relative's roll iteration reads.
-  void side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& out, bool whole = true) const;
+  /// `held`: the branches held instead of the other wheel's branch at y_other, wheel i's own branch too.
+  void side_sample(int i, double y, double y_other, double psi, ConstraintGeometry& out, bool whole = true,
+                   const HeldBranches* held = nullptr) const;
   /// The roll phi and phi_y of side_sample() alone (from roll_at()).
-  core::Eval3 side_roll(int i, double y, double y_other, double psi) const;
+  core::Eval3 side_roll(int i, double y, double y_other, double psi, const HeldBranches* held = nullptr) const;
   /// Nominal rolling radius r0 [m] (the centred rolling radius).
   virtual double nominal_radius() const = 0;
 };

@@ -195,14 +195,15 @@ class SmallLU {
 
 }  // namespace
 
-void WheelsetModel::constraint(const double u[2], double psi, RelativeConstraint& g) const {
+void WheelsetModel::constraint(const double u[2], double psi, RelativeConstraint& g, const HeldBranches* held) const {
   if (!config_.rails.flexible) {
     ConstraintGeometry c;
-    geometry_->at(u[0], psi, c);
+    if (held) geometry_->held_at(u[0], psi, *held, c);
+    else geometry_->at(u[0], psi, c);
     g = split(c);
     g.sample_y[0] = g.sample_y[1] = u[0];
   } else {
-    geometry_->at_relative(u[0], u[1], psi, g);
+    geometry_->at_relative(u[0], u[1], psi, g, -1, 0, held);
   }
 }
 
@@ -434,8 +435,8 @@ bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation
 }
 
 bool WheelsetModel::evaluate(double t, const double* x, double* dxdt, Evaluation& e, NormalForceMemory& memory,
-                             ContactMode mode) const {
-  return evaluate(inputs_, t, x, dxdt, e, memory, mode);
+                             ContactMode mode, const HeldBranches* held) const {
+  return evaluate(inputs_, t, x, dxdt, e, memory, mode, held);
 }
 
 bool WheelsetModel::evaluate(const Inputs& in, double t, const double* x, double* dxdt, Evaluation& e,
@@ -456,6 +457,7 @@ struct WheelsetModel::Work {
   const Inputs* in = nullptr;
   double t = 0;
   ContactMode mode = ContactMode::single;
+  const HeldBranches* held = nullptr;  // single contact: the branches the contacts are held on (or none)
   bool flex = false, locked = false;
   int k2 = 0;  // the two-point wheel
   // Track at the current station: curvature, cant (cos, sin), their rates, the track frame's rotation.
@@ -487,11 +489,12 @@ struct WheelsetModel::Work {
 };
 
 bool WheelsetModel::evaluate(const Inputs& in, double t, const double* x, double* dxdt, Evaluation& e,
-                             NormalForceMemory& memory, ContactMode mode) const {
+                             NormalForceMemory& memory, ContactMode mode, const HeldBranches* held) const {
   Work w;
   w.in = &in;
   w.t = t;
   w.mode = mode;
+  w.held = held;
   if (!kinematics(x, e, w)) return false;
   applied_loads(w);
   assemble(e, w);
@@ -555,7 +558,7 @@ bool WheelsetModel::kinematics(const double* x, Evaluation& e, Work& w) const {
     g.wheel[k2] = flange_side.wheel[k2];  // its flange contact
     geometry_ok = flange_side.converged;
   } else {
-    constraint(u, w.psi, g);
+    constraint(u, w.psi, g, w.held);
   }
   if (!geometry_ok || !g.converged) {  // a per-side solve of flexible rails failed: the evaluation fails
     e.converged = false;

@@ -124,15 +124,17 @@ class WheelsetModel {
   bool evaluate(double t, const double* x, double* dxdt, Evaluation& e, double N_guess[3],
                 ContactMode mode = ContactMode::single) const;
   /// The same, carrying the iteration's memory from one evaluation to the next (fewer iterations in a time
-  /// integration).
+  /// integration). `held` (single contact): the branches of the contact geometry the contacts are held on, continued
+  /// smoothly beyond their jumps (HeldBranches; a time integration's steps then see no jump of the right-hand side).
   bool evaluate(double t, const double* x, double* dxdt, Evaluation& e, NormalForceMemory& memory,
-                ContactMode mode = ContactMode::single) const;
+                ContactMode mode = ContactMode::single, const HeldBranches* held = nullptr) const;
   /// Both with other inputs than the config's (a solver's unknown loads, another speed). `in` is checked by the
   /// caller (check_inputs): evaluate() is the inner loop.
   bool evaluate(const Inputs& in, double t, const double* x, double* dxdt, Evaluation& e, double N_guess[3],
                 ContactMode mode = ContactMode::single) const;
   bool evaluate(const Inputs& in, double t, const double* x, double* dxdt, Evaluation& e,
-                NormalForceMemory& memory, ContactMode mode = ContactMode::single) const;
+                NormalForceMemory& memory, ContactMode mode = ContactMode::single,
+                const HeldBranches* held = nullptr) const;
 
   /// What a contact-jump impact leads to.
   struct JumpImpact {
@@ -174,7 +176,7 @@ class WheelsetModel {
 
  private:
   /// The constraint at relative displacements u (rigid rails: u[0] = y, u[1] ignored).
-  void constraint(const double u[2], double psi, RelativeConstraint& g) const;
+  void constraint(const double u[2], double psi, RelativeConstraint& g, const HeldBranches* held = nullptr) const;
   /// Both sides of the contact jump of wheel k, u_k at the jump (rigid rails: y at the jump).
   void locked_constraint(int k, const double u[2], double psi, RelativeConstraint& tread,
                          RelativeConstraint& flange) const;

@@ -19,11 +19,12 @@ namespace {
 // Restarts, each with a tenth of the step, after a failed stage evaluation of an explicit method (advance()).
 constexpr int kStageRestarts = 8;
 // Error-test failures allowed in one step (ARKODE's default: 7, and the step fails at the seventh). A step that
-// reaches a contact jump before its event is located straddles a jump of the right-hand side (the table's next
-// branch lies beyond the guard), and only a step short enough for the jump to fit the tolerance passes: at one
-// strike of the wheel-load case that took 8 tries from a step of ~1 ms down to ~1e-10 s (regression tier,
-// wheel_load_110, after a 1e-10 m change of the flange-back spacing); the paper's other runs need at most 4.
+// reaches a guard of a system whose right-hand side jumps there straddles the jump, and only a step short enough
+// for the jump to fit the tolerance passes: before the wheelset's contacts were held on their branches
+// (docs/model.md §5.7), one strike of the wheel-load case took 8 tries from a step of ~1 ms down to ~1e-10 s.
 constexpr int kMaxErrorTestFailures = 30;
+// Retries of one step that OdeSystem::retry_step() takes back (an event stepped over), each with a shorter step.
+constexpr int kStepRetries = 10;
 // The dense output (output samples and the events' root search): cubic Hermite on the states and derivatives at the
 // step's ends, which needs no evaluation of the right-hand side. ARKODE's default for these methods, degree 4,
 // evaluates it once more per step with output and, on the paper's 30 m/s run, put samples of long steps off by
@@ -187,7 +188,6 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
   if (m.pending) {
     if (tout < m.pending_t && m.dense_output(tout, x)) {
       r.t = tout;
-      r.before_root = true;
       return r;
     }
     m.pending = false;
@@ -200,6 +200,7 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
   }
   long steps = 0;
   int restarts = 0;  // consecutive restarts after a failed stage evaluation (explicit methods)
+  int retries = 0;   // consecutive retries of a step taken back (OdeSystem::retry_step)
   for (;;) {
     if (m.t_internal >= tout) {
       r.t = tout;
@@ -242,6 +243,18 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
     }
     restarts = 0;
     if (flag == ARK_SUCCESS || flag == ARK_TSTOP_RETURN) {
+      if (retries < kStepRetries) {
+        if (const double h = m.sys.retry_step(t, N_VGetArrayPointer(m.y)); h > 0) {
+          // Taken back: from the step's start (the last accepted state) again, with the step asked for.
+          ++retries;
+          const double* yl = N_VGetArrayPointer(m.last);
+          const std::vector<double> xl(yl, yl + m.n);
+          m.restart_step = h;
+          reset(m.t_internal, xl);
+          continue;
+        }
+      }
+      retries = 0;
       m.t_internal = t;
       N_VScale(1.0, m.y, m.last);
       m.stop_requested = !m.sys.accepted(t, N_VGetArrayPointer(m.y));
@@ -258,7 +271,6 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
         m.pending_x.assign(yv, yv + m.n);
         m.pending_events = std::move(events);
         r.t = tout;
-        r.before_root = true;
         return r;
       }
       r.status = AdvanceStatus::event;

@@ -28,6 +28,10 @@ class OdeSystem {
   /// caller sees the root's state in the AdvanceResult). Returning false asks advance() to stop there
   /// (AdvanceStatus::stopped), after the output times before it are delivered.
   virtual bool accepted(double /*t*/, const double* /*x*/) { return true; }
+  /// Called after every accepted internal step, before accepted(), with the state at its end: a step h > 0 takes
+  /// the step back and tries it again from its start with step h (an event the step stepped over, its function
+  /// crossing zero and back within it; up to 10 times in a row). 0: the step stands.
+  virtual double retry_step(double /*t*/, const double* /*x*/) { return 0; }
 };
 
 enum class Method {
@@ -57,9 +61,6 @@ struct AdvanceResult {
   double t = 0;                 ///< time reached [s] (stopped: the end of the step after which accepted() said stop)
   std::vector<int> events;      ///< at an event: for each event function, 0 (none), +1 (rising), -1 (falling)
   std::string message;          ///< for failure: the reason, in words
-  /// reached: the output comes from the dense output of a step that holds a root (the event follows at the next
-  /// call). Its interpolant spans the event, so across a switch of the system it is less accurate.
-  bool before_root = false;
 };
 
 struct IntegratorCounts {

@@ -50,7 +50,8 @@ using dynamics::wheel_normal_force;
 // mode, the witnesses as event functions, and a look at every accepted step for the extrema and the monitor.
 class WheelsetOde final : public OdeSystem {
  public:
-  WheelsetOde(ContactAutomaton& a, int n) : a_(a), n_(n), dx_(9), mid_x_(9), mid_dx_(9) {}
+  WheelsetOde(const WheelsetModel& model, ContactAutomaton& a)
+      : model_(model), a_(a), n_(model.state_size()), dx_(9), mid_x_(9), mid_dx_(9) {}
   int size() const override { return n_; }
   bool rhs(double t, const double* x, double* dxdt) override {
     const bool ok = cached_eval(t, x);
@@ -72,21 +73,54 @@ class WheelsetOde final : public OdeSystem {
       const double h = t - prev_t_, tm = prev_t_ + 0.5 * h;
       for (int i = 0; i < n_; ++i) mid_x_[i] = 0.5 * (prev_x_[i] + x[i]) + 0.125 * h * (prev_dx_[i] - dx_[i]);
       ++aside_evaluations;
-      // A midpoint whose contact lies on another branch of the geometry than the step's end (beyond a jump that
-      // the step's ends do not cross) is an artefact of the interpolant: left out.
-      if (a_.evaluate_aside(tm, mid_x_.data(), mid_dx_.data(), mid_) &&
-          mid_.contact[0].geometry.flange == scratch_.contact[0].geometry.flange &&
-          mid_.contact[1].geometry.flange == scratch_.contact[1].geometry.flange)
-        go_on = observe(tm, mid_x_.data(), mid_);
+      if (a_.evaluate_aside(tm, mid_x_.data(), mid_dx_.data(), mid_)) go_on = observe(tm, mid_x_.data(), mid_);
     }
-    start_step(t, x, dx_.data());
+    start_step(t, x, dx_.data(), scratch_);
     return observe(t, x, scratch_) && go_on;
   }
-  /// The start of the next step (after an accepted step, and after an event's change of state).
-  void start_step(double t, const double* x, const double* dx) {
+  /// A step whose ends lie on the held branches (single contact) but whose contact positions, on the cubic Hermite
+  /// of their values and rates at the ends, leave a branch inside it has stepped over a contact jump and back (a
+  /// grazing strike; the event functions see no sign change): taken back and tried again ending where the
+  /// position lies furthest beyond the jump, so that its event is located. The rates are those of u_k = y - a -
+  /// y_rk (on flexible rails the contact position's own rate differs by the roll's share: a screen, not exact).
+  double retry_step(double t, const double* x) override {
+    const dynamics::HeldBranches* held = a_.held();
+    if (held == nullptr || !(t > prev_t_) || !cached_eval(t, x)) return 0;
+    const double h = t - prev_t_;
+    double s_retry = 1;
+    for (int k = 0; k < 2; ++k) {
+      const double lo = held->lo[k], hi = held->hi[k];
+      const double p0 = prev_p_[k], p1 = scratch_.g.sample_y[k];
+      if (!(p0 > lo && p0 < hi && p1 > lo && p1 < hi)) continue;
+      const double v0 = h * position_rate(k, prev_t_, prev_x_.data()), v1 = h * position_rate(k, t, x);
+      // p(s) = (2s^3 - 3s^2 + 1) p0 + (s^3 - 2s^2 + s) v0 + (3s^2 - 2s^3) p1 + (s^3 - s^2) v1 on s in [0, 1]; its
+      // extremes are the roots of p'(s) = A s^2 + B s + C.
+      const double A = 6 * (p0 - p1) + 3 * (v0 + v1), B = 6 * (p1 - p0) - 4 * v0 - 2 * v1, C = v0;
+      auto p = [&](double s) {
+        return (2 * s * s * s - 3 * s * s + 1) * p0 + (s * s * s - 2 * s * s + s) * v0 + (3 * s * s - 2 * s * s * s) * p1 +
+               (s * s * s - s * s) * v1;
+      };
+      double roots[2];
+      int n = 0;
+      if (std::abs(A) < 1e-14 * (std::abs(B) + std::abs(C))) {
+        if (B != 0) roots[n++] = -C / B;
+      } else if (const double d = B * B - 4 * A * C; d >= 0) {
+        const double q = -0.5 * (B + std::copysign(std::sqrt(d), B));
+        if (q != 0) roots[n++] = C / q;
+        roots[n++] = q / A;
+      }
+      for (int i = 0; i < n; ++i)
+        if (roots[i] > 0 && roots[i] < s_retry && (p(roots[i]) <= lo || p(roots[i]) >= hi)) s_retry = roots[i];
+    }
+    return s_retry < 1 ? s_retry * h : 0.0;
+  }
+  /// The start of the next step (after an accepted step, and after an event's change of state), evaluated in e.
+  void start_step(double t, const double* x, const double* dx, const Evaluation& e) {
     prev_t_ = t;
     prev_x_.assign(x, x + n_);
     prev_dx_.assign(dx, dx + n_);
+    prev_p_[0] = e.g.sample_y[0];
+    prev_p_[1] = e.g.sample_y[1];
   }
   /// Sees every accepted step (set by simulate); returns false to stop.
   std::function<bool(double, const double*, const Evaluation&)> observe;
@@ -105,11 +139,17 @@ class WheelsetOde final : public OdeSystem {
     cache_x_.assign(x, x + n_);
     return cache_ok_;
   }
+  // The rate of wheel k's contact position, that of u_k = y - a - y_rk.
+  double position_rate(int k, double t, const double* x) const {
+    const double rail = model_.config().rails.flexible ? x[k == 0 ? dynamics::kRailLd : dynamics::kRailRd] : 0.0;
+    return x[dynamics::kYd] - model_.rail_shift(t).ad - rail;
+  }
+  const WheelsetModel& model_;
   ContactAutomaton& a_;
   int n_;
   Evaluation scratch_, mid_;
   std::vector<double> dx_, mid_x_, mid_dx_, prev_x_, prev_dx_, cache_x_;
-  double prev_t_ = 0, cache_t_ = 0;
+  double prev_t_ = 0, cache_t_ = 0, prev_p_[2] = {0, 0};
   bool cache_valid_ = false, cache_ok_ = false;
   dynamics::ContactMode cache_mode_ = dynamics::ContactMode::single;
 };
@@ -130,8 +170,9 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
                                  "contact geometry", initial.y, lim.climb_right, lim.climb_left));
 
   ContactAutomaton automaton(model, {opt.stop_on_wheel_lift, opt.stop_on_climb});
-  WheelsetOde ode(automaton, model.state_size());
+  WheelsetOde ode(model, automaton);
   std::vector<double> x = initial_vector(model, initial);
+  automaton.hold(0.0, x.data());
   SimulationResult res;
   Sample sample;
   std::vector<double> dx(x.size());
@@ -158,8 +199,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     if (why) stop_reason = std::move(*why);
     return !why;
   };
-  // An output sample interpolated in a step that holds an event is written but not taken into the extrema
-  // (in_extrema false): that step's interpolant spans the contact change (docs/outputs.md).
+  // in_extrema false: a sample written but not taken into the extrema (a wheel lift's, docs/outputs.md).
   auto emit = [&](double t, bool in_extrema = true) {
     sample.t = t;
     sample.x = x;
@@ -181,18 +221,18 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     res.normal_iterations = automaton.iterations();
     return res;
   };
-  // The state at an event before its change, recorded and shown to the monitor; at a contact jump only the state
-  // after the impact is (ContactAutomaton::at_jump).
+  // The state at an event before its change (at a contact jump on the branch held before it), recorded and shown
+  // to the monitor.
   Evaluation at_event;
   auto observe_before_event = [&](double t) {
-    if (!automaton.evaluate(t, x.data(), dx.data(), at_event) || automaton.at_jump(at_event)) return true;
+    if (!automaton.evaluate(t, x.data(), dx.data(), at_event)) return true;
     return ode.observe(t, x.data(), at_event);
   };
 
   if (!emit(0.0))
     throw InputError(fmt::format("the normal forces cannot be solved at the initial state (y = {} m, psi = {} rad)",
                                  initial.y, initial.psi));
-  ode.start_step(0.0, x.data(), dx.data());
+  ode.start_step(0.0, x.data(), dx.data(), sample.e);
   Integrator integ(ode, opt.integrator, 0.0, x);
   long k = 1;
   double t = 0;
@@ -231,11 +271,11 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
         emit(t);
         return finish(interrupted ? Termination::interrupted : Termination::monitor, t, stop_reason);
       }
-      ode.start_step(t, x.data(), dx.data());
+      ode.start_step(t, x.data(), dx.data(), at_event);
       integ.reset(t, x);
       continue;
     }
-    if (!emit(t, !r.before_root))
+    if (!emit(t))
       return finish(Termination::model_failure, t, "the normal-force iteration failed at an output time");
     if (t >= opt.end_time) return finish(Termination::end_time, t, "reached the end time");
     ++k;
