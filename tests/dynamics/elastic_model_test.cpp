@@ -533,13 +533,16 @@ std::vector<RunRow> run_rows(const io::Case& c) {
 // A constant cross level c tilts the rails by theta = c / b_c: the weight and the (vertical) cg load then push the
 // wheelset across the rail plane with (P + m g) sin(theta), as a lateral load of that size on level rails does.
 // Rigid and elastic contact, c = 6 mm (theta = 4 mrad, 390 N), the paper's run from y = 6 mm for 0.5 s; what
-// remains is the cos(theta) of the vertical loads (8e-6 of them). Measured: 6.7e-9 m in y, 2.9e-9 rad in yaw,
-// 4.6e-10 rad in roll, 0.4 / 1.0 N in N (rigid / elastic), against the tilt's 75 um.
+// remains is the cos(theta) of the vertical loads (8e-6 of them, 0.36 N of N). Integrated at rtol 1e-9, so that
+// the runs compare the physics and not their integration errors (at the default 1e-6 the elastic N differed by
+// 1.0 N with RKF45, 1.4 N with Cash-Karp). Measured: 6.7e-9 m in y, 2.9e-9 rad in yaw, 4.6e-10 rad in roll, 0.36 N
+// in N (rigid and elastic alike), against the tilt's 75 um.
 TEST(Irregularity, AConstantCrossLevelIsALateralLoad) {
   const double c = 6e-3, T = 0.5;
   for (const char* normal : {"rigid", "elastic"}) {
     std::vector<std::string> set = {fmt::format("contact.normal=\"{}\"", normal), "simulation.speed=30",
-                                    fmt::format("simulation.end_time={}", T), "simulation.output_interval=0.01"};
+                                    fmt::format("simulation.end_time={}", T), "simulation.output_interval=0.01",
+                                    "simulation.rtol=1e-9", "simulation.atol=1e-11"};
     const io::Case plain = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml", set);
     const double theta = c / plain.track.rail_centre_spacing();
     const double W = plain.model.loads.cg_vertical + plain.model.inertia.mass * dynamics::gravity;
@@ -566,7 +569,7 @@ TEST(Irregularity, AConstantCrossLevelIsALateralLoad) {
     EXPECT_LT(dy, 1e-8) << normal;
     EXPECT_LT(dpsi, 1e-8) << normal;
     EXPECT_LT(dphi, 1e-8) << normal;
-    EXPECT_LT(dN, 1.0) << normal;
+    EXPECT_LT(dN, 0.5) << normal;
     EXPECT_GT(effect, 1e-5) << normal;  // the tilt moves the wheelset
   }
 }

@@ -127,7 +127,7 @@ TEST(Integrator, AStageThatCannotBeEvaluatedIsRetriedWithASmallerStep) {
       return true;
     }
   };
-  for (Method method : {Method::fehlberg45, Method::dormand_prince, Method::verner, Method::sdirk}) {
+  for (Method method : {Method::fehlberg45, Method::dormand_prince, Method::cash_karp, Method::verner, Method::sdirk}) {
     Tethered sys;
     IntegratorOptions o;
     o.method = method;
@@ -140,9 +140,42 @@ TEST(Integrator, AStageThatCannotBeEvaluatedIsRetriedWithASmallerStep) {
   }
 }
 
-// The right-hand side jumps where an event function crosses zero (the wheelset's table past a contact jump): a step
+// The right-hand side jumps where an event function crosses zero (as the wheelset's table did past a contact jump
+// before its contacts were held on their branches, docs/model.md §5.7): a step
 // that reaches past the guard fails its error test until it is short enough not to (or for the jump to fit the
 // tolerance). From 1 nm before the guard with a 10 ms step, that takes more tries than ARKODE's default seven.
+// A step that retry_step() takes back is tried again from its start with the step asked for, and only the step
+// that stands is shown to accepted().
+TEST(Integrator, AStepTakenBackIsTriedAgainFromItsStartWithTheStepAskedFor) {
+  struct Retried : OdeSystem {
+    std::vector<double> seen, retried;
+    int size() const override { return 1; }
+    bool rhs(double, const double*, double* d) override {
+      d[0] = 1;
+      return true;
+    }
+    double retry_step(double t, const double*) override {
+      if (!retried.empty() || !seen.empty()) return 0;
+      retried.push_back(t);
+      return 0.5 * t;  // the first step, from t = 0, again with half its length
+    }
+    bool accepted(double t, const double*) override {
+      seen.push_back(t);
+      return true;
+    }
+  };
+  Retried sys;
+  IntegratorOptions o;
+  o.initial_step = 1e-3;
+  Integrator in(sys, o, 0.0, {0.0});
+  std::vector<double> x;
+  ASSERT_EQ(in.advance(1.0, x).status, AdvanceStatus::reached);
+  ASSERT_EQ(sys.retried.size(), 1u);
+  ASSERT_FALSE(sys.seen.empty());
+  EXPECT_DOUBLE_EQ(sys.seen.front(), 0.5 * sys.retried.front());
+  EXPECT_NEAR(x[0], 1.0, 1e-12);
+}
+
 TEST(Integrator, AStepThatStraddlesAJumpOfTheRightHandSideShrinksUntilItsEventIsLocated) {
   struct Guarded : OdeSystem {
     int size() const override { return 1; }

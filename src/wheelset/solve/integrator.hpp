@@ -1,6 +1,6 @@
 #pragma once
 // Time integration of an ODE system with SUNDIALS ARKODE (6.4): explicit Runge-Kutta (ERKStep; default the
-// Fehlberg 4(5) table, ARKODE_FEHLBERG_6_4_5) or diagonally implicit Runge-Kutta (ARKStep with a dense Newton
+// Cash-Karp 4(5) table, ARKODE_CASH_KARP_6_4_5) or diagonally implicit Runge-Kutta (ARKStep with a dense Newton
 // solver, for stiff flexible-rail cases), with root finding for events. Failures are results, not exceptions
 // (advance() returns a status and the state reached).
 
@@ -35,9 +35,9 @@ class OdeSystem {
 };
 
 enum class Method {
-  fehlberg45,      ///< explicit Runge-Kutta-Fehlberg 4(5) (default; the paper's method)
+  fehlberg45,      ///< explicit Runge-Kutta-Fehlberg 4(5) (the paper's method)
   dormand_prince,  ///< explicit Dormand-Prince 5(4)
-  cash_karp,       ///< explicit Cash-Karp 4(5)
+  cash_karp,       ///< explicit Cash-Karp 4(5) (default: the fewest evaluations at equal accuracy, docs/model.md §5.7)
   verner,          ///< explicit Verner 6(5)
   sdirk,           ///< implicit SDIRK 5(4) (ARKODE_SDIRK_5_3_4), dense Newton: for stiff cases
 };
@@ -46,7 +46,7 @@ Method method_from_name(std::string_view name);
 std::string_view method_name(Method m);
 
 struct IntegratorOptions {
-  Method method = Method::fehlberg45;
+  Method method = Method::cash_karp;
   double rtol = 1e-6;                ///< relative tolerance [-], > 0
   std::vector<double> atol;          ///< absolute tolerance per state (units of the state); empty: 1e-9 for all
   double initial_step = 0;           ///< first step [s]; 0 lets ARKODE choose (after a reset: see reset())
