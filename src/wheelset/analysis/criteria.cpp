@@ -57,9 +57,8 @@ void assess(Criterion& c, Signal signal, Signal limit, const ForceSeries& f) {
 Criterion worse(Criterion a, Criterion b) {
   a.wheel = 0;
   b.wheel = 1;
-  if (std::isnan(a.utilisation)) return b;
-  if (std::isnan(b.utilisation)) return a;
-  return b.utilisation > a.utilisation ? b : a;
+  if (std::isnan(a.utilisation) || (!std::isnan(b.utilisation) && b.utilisation > a.utilisation)) return b;
+  return a;
 }
 
 Signal ratio(const Signal& a, const Signal& b) {
@@ -142,7 +141,7 @@ std::vector<Criterion> evaluate_criteria(const ForceSeries& f, const CriteriaOpt
       w[k].note = fmt::format("mu = {:g}; compared where tan(contact angle) > mu (the wheel flanges)", mu);
       assess(w[k], LV[k], nadal_signal(k, mu), f);
     }
-    out.push_back(worse(w[0], w[1]));
+    out.push_back(worse(std::move(w[0]), std::move(w[1])));
   }
 
   // Weinstock: the axle sum of |L/V| against the flanging wheel's Nadal limit plus mu (the other wheel sliding).
@@ -157,7 +156,7 @@ std::vector<Criterion> evaluate_criteria(const ForceSeries& f, const CriteriaOpt
     }
     c.note = fmt::format("mu = {:g} on both wheels; compared where a wheel flanges", f.mu);
     assess(c, std::move(sum), std::move(lim), f);
-    out.push_back(c);
+    out.push_back(std::move(c));
   }
 
   // AAR Chapter XI: wheel L/V held for 50 ms against 1.0; the vertical wheel load held above 10 % of static.
@@ -171,8 +170,8 @@ std::vector<Criterion> evaluate_criteria(const ForceSeries& f, const CriteriaOpt
                   "wheel unloading 1 - Q/Q0 held for 50 ms (vertical load above 10 % of static)");
       assess(q[k], held_level(unloading[k], w50), constant(n, 0.9), f);
     }
-    out.push_back(worse(lv[0], lv[1]));
-    out.push_back(worse(q[0], q[1]));
+    out.push_back(worse(std::move(lv[0]), std::move(lv[1])));
+    out.push_back(worse(std::move(q[0]), std::move(q[1])));
   }
 
   // FRA (49 CFR 238 Appendix C, 213.333): forces low-passed at 25 Hz, each value held over 5 ft of travel; wheel
@@ -202,9 +201,9 @@ std::vector<Criterion> evaluate_criteria(const ForceSeries& f, const CriteriaOpt
         assess(wk[k], held_level(ratio(lp.apply(L[k]), qk), w5ft), nadal_signal(k, o.regulator_mu), f);
         assess(vk[k], held_level(unloading_of(qk, k), w5ft), constant(n, 0.9), f);
       }
-      out.push_back(worse(wk[0], wk[1]));
-      out.push_back(axle);
-      out.push_back(worse(vk[0], vk[1]));
+      out.push_back(worse(std::move(wk[0]), std::move(wk[1])));
+      out.push_back(std::move(axle));
+      out.push_back(worse(std::move(vk[0]), std::move(vk[1])));
     }
   }
 
@@ -228,14 +227,14 @@ std::vector<Criterion> evaluate_criteria(const ForceSeries& f, const CriteriaOpt
       std::array<Criterion, 2> yk{yq, yq};
       for (std::size_t k = 0; k < 2; ++k)
         assess(yk[k], sliding_mean(ratio(lp.apply(L[k]), lp.apply(Q[k])), w2m, step), constant(n, o.yq_limit), f);
-      out.push_back(worse(yk[0], yk[1]));
+      out.push_back(worse(std::move(yk[0]), std::move(yk[1])));
       Signal sy = sliding_mean(lp.apply(net_L), w2m, step);
       for (double& v : sy) v = std::abs(v);
       const double P0_kN = (f.Q0[0] + f.Q0[1]) / 1e3;
       assess(shift, std::move(sy), constant(n, o.track_shift_alpha * (10 + P0_kN / 3) * 1e3), f);
       shift.note = fmt::format("limit alpha (10 + P0/3) kN with alpha = {:g}, P0 = {:.1f} kN", o.track_shift_alpha,
                                P0_kN);
-      out.push_back(shift);
+      out.push_back(std::move(shift));
     }
   }
 
@@ -260,7 +259,7 @@ std::vector<Criterion> evaluate_criteria(const ForceSeries& f, const CriteriaOpt
       assess(jk[k], std::move(worst_level), std::move(worst_limit), f);
       jk[k].note = "the limit shown is that of the duration whose held level comes nearest it";
     }
-    out.push_back(worse(jk[0], jk[1]));
+    out.push_back(worse(std::move(jk[0]), std::move(jk[1])));
   }
 
   // Wheel unloading Delta Q / Q0 against 0.6 (unfiltered).
@@ -270,7 +269,7 @@ std::vector<Criterion> evaluate_criteria(const ForceSeries& f, const CriteriaOpt
       uk[k] = make("wheel_unloading", "EN 14363 (twist) / JNR", "wheel unloading Delta Q / Q0 = 1 - Q/Q0");
       assess(uk[k], unloading[k], constant(n, 0.6), f);
     }
-    out.push_back(worse(uk[0], uk[1]));
+    out.push_back(worse(std::move(uk[0]), std::move(uk[1])));
   }
   return out;
 }
