@@ -11,10 +11,8 @@
 namespace wheelset::io {
 namespace {
 
-void append_precise(std::string& out, double v, int digits) {
-  char buf[40];
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
-  out.append(buf, r.ptr);
+char* write_precise(char* p, double v, int digits) {
+  return std::to_chars(p, p + kNumberRoom, v, std::chars_format::general, digits).ptr;
 }
 
 constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
@@ -32,21 +30,22 @@ constexpr char kPairs[] =
 // <= w 2^-53. Where w's fraction stands further than twice that from 1/2, t and w round to the same integer, which
 // is then %.Ng's digits. The rest (t near a halfway point, exact ties among them, which printf breaks to even; |s|
 // > 22; subnormal, huge or non-finite numbers) go to the precision formatter.
-void append_g(std::string& out, double v, int digits) {
+char* write_g(char* p, double v, int digits) {
   WHEELSET_ASSERT(digits >= 1 && digits <= 15);
   const double a = std::abs(v);
   if (a == 0 && std::isfinite(v)) {
-    out.append(std::signbit(v) ? "-0" : "0");
-    return;
+    if (std::signbit(v)) *p++ = '-';
+    *p = '0';
+    return p + 1;
   }
-  if (!(a >= 1e-290 && a <= 1e290)) return append_precise(out, v, digits);
+  if (!(a >= 1e-290 && a <= 1e290)) return write_precise(p, v, digits);
   // X from the binary exponent (within one of the truth), then corrected against w's range.
   const int e2 = static_cast<int>((std::bit_cast<std::uint64_t>(a) >> 52) & 0x7ff) - 1023;
   int x = (e2 * 78913) >> 18;  // floor(e2 log10 2), 78913 / 2^18 = 0.30103 (exact for |e2| < 2^10)
   double w = 0;
   for (int pass = 0;; ++pass) {
     const int s = digits - 1 - x;
-    if (pass == 3 || s > 22 || s < -22) return append_precise(out, v, digits);
+    if (pass == 3 || s > 22 || s < -22) return write_precise(p, v, digits);
     w = s >= 0 ? a * kPow10[s] : a / kPow10[-s];
     if (w >= kPow10[digits]) ++x;
     else if (w < kPow10[digits - 1]) --x;
@@ -54,15 +53,15 @@ void append_g(std::string& out, double v, int digits) {
   }
   auto n = static_cast<std::uint64_t>(w);  // floor (w < 2^53)
   const double frac = w - static_cast<double>(n);  // exact
-  if (std::abs(frac - 0.5) <= w * 2.3e-16) return append_precise(out, v, digits);
+  if (std::abs(frac - 0.5) <= w * 2.3e-16) return write_precise(p, v, digits);
   if (frac > 0.5) ++n;
   if (n == static_cast<std::uint64_t>(kPow10[digits])) {  // 9.99... -> 10.0...
     n /= 10;
     ++x;
   }
   // The digits, two at a time in 32-bit arithmetic (a 64-bit division by 10 for each digit was the slow part),
-  // written backwards from d + digits. d and o are padded so that every copy below moves a fixed 16 bytes (inlined
-  // moves instead of calls), of which only the first ones count.
+  // written backwards from d + digits. d and the destination are padded so that every copy below moves a fixed 16
+  // bytes (inlined moves instead of calls), of which only the first ones count.
   char d[32] = {};
   char* end = d + digits;
   auto two = [&](std::uint32_t u) {  // the last two digits of u
@@ -80,8 +79,6 @@ void append_g(std::string& out, double v, int digits) {
   if (end > d) *--end = static_cast<char>('0' + high);
   int k = digits;
   while (k > 1 && d[k - 1] == '0') --k;  // %g drops trailing zeros
-  char o[64];
-  char* p = o;
   if (v < 0) *p++ = '-';
   if (x >= -4 && x < digits) {  // fixed
     if (x < 0) {  // "0." and -x - 1 zeros, then the digits
@@ -115,7 +112,12 @@ void append_g(std::string& out, double v, int digits) {
     std::memcpy(p, kPairs + 2 * (ax % 100), 2);
     p += 2;
   }
-  out.append(o, static_cast<std::size_t>(p - o));
+  return p;
+}
+
+void append_g(std::string& out, double v, int digits) {
+  char buf[kNumberRoom];
+  out.append(buf, write_g(buf, v, digits));
 }
 
 }  // namespace wheelset::io

@@ -5,11 +5,17 @@
 // it to an integer once and writes its digits, handing the cases where that rounding could differ from printf's
 // (near-ties, exact ties, extreme exponents) to the precision formatter (csv_number.cpp says why this is exact).
 
+#include <cstddef>
 #include <string>
 
 namespace wheelset::io {
 
-/// Appends v as %.<digits>g would print it (1 <= digits <= 15).
+/// The room write_g needs at p [bytes]: it may store beyond the characters it writes.
+inline constexpr std::size_t kNumberRoom = 48;
+
+/// Writes v as %.<digits>g would print it (1 <= digits <= 15) at p, which has kNumberRoom bytes; returns the end.
+char* write_g(char* p, double v, int digits);
+/// The same appended to a string.
 void append_g(std::string& out, double v, int digits);
 
 }  // namespace wheelset::io

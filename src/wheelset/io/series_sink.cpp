@@ -22,8 +22,19 @@ void SeriesSink::stream_to(core::AtomicFile* csv, core::AtomicFile* npy) {
   npy_file_ = binary_ ? npy : nullptr;
 }
 
+char* SeriesSink::room(std::size_t n) {
+  if (csv_.size() - used_ < n)  // (geometrically, by at most 1 MB at a time)
+    csv_.resize(std::max(used_ + n, std::min(2 * csv_.size(), csv_.size() + (1u << 20))) + 4096);
+  return csv_.data() + used_;
+}
+
+void SeriesSink::put(std::string_view s) {
+  std::memcpy(room(s.size()), s.data(), s.size());
+  used_ += s.size();
+}
+
 void SeriesSink::header(const std::string& line) {
-  csv_ += line;
+  put(line);
   columns_.clear();
   std::string name;
   for (char c : line) {
@@ -39,9 +50,9 @@ void SeriesSink::header(const std::string& line) {
 
 void SeriesSink::spill(bool all) {
   constexpr std::size_t kHeld = 1 << 20;  // bytes
-  if (csv_file_ && (all || csv_.size() > kHeld)) {
-    csv_file_->write(csv_);
-    csv_.clear();
+  if (csv_file_ && (all || used_ > kHeld)) {
+    csv_file_->write(csv());
+    used_ = 0;
   }
   if (npy_file_ && (all || values_.size() * sizeof(double) > kHeld)) {
     npy_file_->write({reinterpret_cast<const char*>(values_.data()), values_.size() * sizeof(double)});
@@ -57,27 +68,27 @@ void SeriesSink::finish() {
 
 void SeriesSink::reserve(double rows, std::size_t row_bytes) {
   if (csv_file_) return;  // streaming: at most the spill size is held
-  csv_.reserve(csv_.size() + static_cast<std::size_t>(std::min(rows * static_cast<double>(row_bytes), 64e6)));
+  csv_.reserve(used_ + static_cast<std::size_t>(std::min(rows * static_cast<double>(row_bytes), 64e6)));
   if (binary_)
     values_.reserve(static_cast<std::size_t>(std::min(rows * static_cast<double>(columns_.size()), 8e6)));
 }
 
 void SeriesSink::separate() {
-  if (row_started_) csv_ += ',';
+  if (row_started_) put(",");
   row_started_ = true;
 }
 
 void SeriesSink::number(double v, int digits) {
   separate();
-  append_g(csv_, v, digits);
+  char* p = room(kNumberRoom);
+  used_ += static_cast<std::size_t>(write_g(p, v, digits) - p);
   if (binary_) values_.push_back(v);
 }
 
 void SeriesSink::integer(int v) {
   separate();
-  char buf[16];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  csv_.append(buf, r.ptr);
+  char* p = room(16);
+  used_ += static_cast<std::size_t>(std::to_chars(p, p + 16, v).ptr - p);
   if (binary_) values_.push_back(v);
 }
 
@@ -87,7 +98,7 @@ void SeriesSink::empty() {
 }
 
 void SeriesSink::end_row() {
-  csv_ += '\n';
+  put("\n");
   row_started_ = false;
   ++rows_;
   WHEELSET_ASSERT(!binary_ || values_written_ + values_.size() == rows_ * columns_.size());

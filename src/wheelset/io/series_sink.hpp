@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "wheelset/core/atomic_file.hpp"
@@ -35,13 +36,21 @@ class SeriesSink {
   /// Ends the row.
   void end_row();
 
-  const std::string& csv() const { return csv_; }
-  std::string take_csv() { return std::move(csv_); }
+  std::string_view csv() const { return {csv_.data(), used_}; }
+  std::string take_csv() {
+    csv_.resize(used_);
+    used_ = 0;
+    return std::move(csv_);
+  }
   /// The .npy file of the rows so far (empty unless binary).
   std::string npy() const;
 
  private:
   void separate();
+  /// Room for n more characters at the end of the text: csv_ is kept longer than the text, whose length is used_,
+  /// so that the numbers are written in place (io::write_g) without a copy.
+  char* room(std::size_t n);
+  void put(std::string_view s);
   /// The .npy header for `rows` rows: the same length for every count (the count is padded), so that a streamed
   /// file's header is rewritten in place at the end.
   std::string npy_header(std::size_t rows) const;
@@ -52,6 +61,7 @@ class SeriesSink {
   std::size_t values_written_ = 0;  // doubles already streamed
   bool row_started_ = false;
   std::string csv_;
+  std::size_t used_ = 0;  // the characters of csv_ that are text
   std::vector<std::string> columns_;
   std::vector<double> values_;
   std::size_t rows_ = 0;
