@@ -22,10 +22,8 @@ void SeriesSink::stream_to(core::AtomicFile* csv, core::AtomicFile* npy) {
   npy_file_ = binary_ ? npy : nullptr;
 }
 
-char* SeriesSink::room(std::size_t n) {
-  if (csv_.size() - used_ < n)  // (geometrically, by at most 1 MB at a time)
-    csv_.resize(std::max(used_ + n, std::min(2 * csv_.size(), csv_.size() + (1u << 20))) + 4096);
-  return csv_.data() + used_;
+void SeriesSink::grow(std::size_t n) {  // geometrically, by at most 1 MB at a time
+  csv_.resize(std::max(used_ + n, std::min(2 * csv_.size(), csv_.size() + (1u << 20))) + 4096);
 }
 
 void SeriesSink::put(std::string_view s) {
@@ -73,32 +71,33 @@ void SeriesSink::reserve(double rows, std::size_t row_bytes) {
     values_.reserve(static_cast<std::size_t>(std::min(rows * static_cast<double>(columns_.size()), 8e6)));
 }
 
-void SeriesSink::separate() {
-  if (row_started_) put(",");
+char* SeriesSink::separate(std::size_t n) {
+  char* p = room(n + 1);
+  if (row_started_) *p++ = ',';
   row_started_ = true;
+  return p;
 }
 
 void SeriesSink::number(double v, int digits) {
-  separate();
-  char* p = room(kNumberRoom);
-  used_ += static_cast<std::size_t>(write_g(p, v, digits) - p);
+  char* p = separate(kNumberRoom);
+  used_ = static_cast<std::size_t>(write_g(p, v, digits) - csv_.data());
   if (binary_) values_.push_back(v);
 }
 
 void SeriesSink::integer(int v) {
-  separate();
-  char* p = room(16);
-  used_ += static_cast<std::size_t>(std::to_chars(p, p + 16, v).ptr - p);
+  char* p = separate(16);
+  used_ = static_cast<std::size_t>(std::to_chars(p, p + 16, v).ptr - csv_.data());
   if (binary_) values_.push_back(v);
 }
 
 void SeriesSink::empty() {
-  separate();
+  used_ = static_cast<std::size_t>(separate(0) - csv_.data());
   if (binary_) values_.push_back(std::numeric_limits<double>::quiet_NaN());
 }
 
 void SeriesSink::end_row() {
-  put("\n");
+  *room(1) = '\n';
+  ++used_;
   row_started_ = false;
   ++rows_;
   WHEELSET_ASSERT(!binary_ || values_written_ + values_.size() == rows_ * columns_.size());

@@ -46,10 +46,15 @@ class SeriesSink {
   std::string npy() const;
 
  private:
-  void separate();
+  /// Room for a field of up to n characters, after its comma if the row has begun (written): where the field goes.
+  char* separate(std::size_t n);
   /// Room for n more characters at the end of the text: csv_ is kept longer than the text, whose length is used_,
   /// so that the numbers are written in place (io::write_g) without a copy.
-  char* room(std::size_t n);
+  char* room(std::size_t n) {
+    if (csv_.size() - used_ < n) grow(n);
+    return csv_.data() + used_;
+  }
+  void grow(std::size_t n);
   void put(std::string_view s);
   /// The .npy header for `rows` rows: the same length for every count (the count is padded), so that a streamed
   /// file's header is rewritten in place at the end.
