@@ -68,7 +68,8 @@ class ContactAutomaton {
   void hold(double t, const double* x);
   /// The branches held in single contact (none in two-point contact).
   const HeldBranches* held() const { return mode_ == ContactMode::single ? &held_ : nullptr; }
-  /// Evaluates the model in the current mode (and held branches), carrying the normal-force memory from one evaluation to the next.
+  /// Evaluates the model in the current mode (and held branches), carrying the normal-force memory from one
+  /// evaluation to the next.
   bool evaluate(double t, const double* x, double* dxdt, Evaluation& e);
   /// The same without touching the memory (points that the integration does not see).
   bool evaluate_aside(double t, const double* x, double* dxdt, Evaluation& e) const;
