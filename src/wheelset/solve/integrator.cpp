@@ -198,6 +198,12 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
     reset(r.t, x);
     return r;
   }
+  // From the last accepted state again, first trying step h.
+  auto restart_from_last = [&](double h) {
+    const double* yl = N_VGetArrayPointer(m.last);
+    m.restart_step = h;
+    reset(m.t_internal, std::vector<double>(yl, yl + m.n));
+  };
   long steps = 0;
   int restarts = 0;  // consecutive restarts after a failed stage evaluation (explicit methods)
   int retries = 0;   // consecutive retries of a step taken back (OdeSystem::retry_step)
@@ -234,23 +240,15 @@ AdvanceResult Integrator::advance(double tout, std::vector<double>& x) {
       // ARKStep's implicit stages retry with a smaller step: restart from the last accepted state with a tenth of
       // the last step (a stage that left the model's domain, e.g. deep into a rail after a long step in flight).
       ++restarts;
-      const double h = m.restart_step / 10;
-      const double* yl = N_VGetArrayPointer(m.last);
-      const std::vector<double> xl(yl, yl + m.n);
-      m.restart_step = h;
-      reset(m.t_internal, xl);
+      restart_from_last(m.restart_step / 10);
       continue;
     }
     restarts = 0;
     if (flag == ARK_SUCCESS || flag == ARK_TSTOP_RETURN) {
       if (retries < kStepRetries) {
         if (const double h = m.sys.retry_step(t, N_VGetArrayPointer(m.y)); h > 0) {
-          // Taken back: from the step's start (the last accepted state) again, with the step asked for.
-          ++retries;
-          const double* yl = N_VGetArrayPointer(m.last);
-          const std::vector<double> xl(yl, yl + m.n);
-          m.restart_step = h;
-          reset(m.t_internal, xl);
+          ++retries;  // taken back: from the step's start, the last accepted state, with the step asked for
+          restart_from_last(h);
           continue;
         }
       }
