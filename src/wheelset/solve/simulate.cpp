@@ -7,6 +7,7 @@
 
 #include "wheelset/core/error.hpp"
 #include "wheelset/core/interrupt.hpp"
+#include "wheelset/core/spline.hpp"
 
 namespace wheelset::solve {
 
@@ -93,13 +94,10 @@ class WheelsetOde final : public OdeSystem {
       const double p0 = prev_p_[k], p1 = scratch_.g.sample_y[k];
       if (!(p0 > lo && p0 < hi && p1 > lo && p1 < hi)) continue;
       const double v0 = h * position_rate(k, prev_t_, prev_x_.data()), v1 = h * position_rate(k, t, x);
-      // p(s) = (2s^3 - 3s^2 + 1) p0 + (s^3 - 2s^2 + s) v0 + (3s^2 - 2s^3) p1 + (s^3 - s^2) v1 on s in [0, 1]; its
-      // extremes are the roots of p'(s) = A s^2 + B s + C.
+      // p(s) on s in [0, 1] (core::hermite3 with slopes v0, v1); its extremes are the roots of
+      // p'(s) = A s^2 + B s + C.
       const double A = 6 * (p0 - p1) + 3 * (v0 + v1), B = 6 * (p1 - p0) - 4 * v0 - 2 * v1, C = v0;
-      auto p = [&](double s) {
-        return (2 * s * s * s - 3 * s * s + 1) * p0 + (s * s * s - 2 * s * s + s) * v0 + (3 * s * s - 2 * s * s * s) * p1 +
-               (s * s * s - s * s) * v1;
-      };
+      auto p = [&](double s) { return core::hermite3(s, 0, 1, p0, v0, p1, v1).f; };
       double roots[2];
       int n = 0;
       if (std::abs(A) < 1e-14 * (std::abs(B) + std::abs(C))) {
