@@ -1,5 +1,6 @@
 add_executable(wheelset_cli
   main.cpp
+  heap.cpp
   cmd_hertz.cpp
   cmd_creep.cpp
   cmd_geometry.cpp

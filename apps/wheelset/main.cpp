@@ -6,11 +6,13 @@
 #include <string>
 
 #include "commands.hpp"
+#include "heap.hpp"
 #include "wheelset/core/error.hpp"
 #include "wheelset/core/interrupt.hpp"
 
 int main(int argc, char** argv) {
   using namespace wheelset::cli;
+  prepare_heap();
   CLI::App app{"wheelset " WHEELSET_VERSION ": non-linear railway wheelset dynamics and derailment prediction",
                "wheelset"};
   app.set_version_flag("--version", "wheelset " WHEELSET_VERSION);

@@ -48,7 +48,7 @@ TEST(SeriesSink, WritesTheCsvAndTheSameRowsAsNpy) {
 }
 
 // Streamed to files (a long run, issue 16), the sink writes the same bytes as it holds in memory, across its
-// spills of about 1 MB, and holds no more than that.
+// spills of SeriesSink::kHeld bytes, and holds no more than that after a row.
 TEST(SeriesSink, StreamedFilesHoldTheSameBytesAsTheSinkInMemory) {
   const auto dir = test::temp_dir("series_stream");
   SeriesSink held(true), streamed(true);
@@ -61,10 +61,12 @@ TEST(SeriesSink, StreamedFilesHoldTheSameBytesAsTheSinkInMemory) {
       s->number(std::sin(1e-3 * i) / 3, 10);
       s->integer(i % 7);
       s->end_row();
+      if (s == &streamed) {
+        ASSERT_LE(s->csv().size(), SeriesSink::kHeld) << "row " << i;
+      }
     }
     s->finish();
   }
-  EXPECT_LT(streamed.csv().size(), 1u << 20);
   csv.commit();
   npy.commit();
   auto slurp = [](const std::filesystem::path& p) {

@@ -22,7 +22,7 @@ void SeriesSink::stream_to(core::AtomicFile* csv, core::AtomicFile* npy) {
   npy_file_ = binary_ ? npy : nullptr;
 }
 
-void SeriesSink::grow(std::size_t n) {  // geometrically, by at most 1 MB at a time
+void SeriesSink::grow(std::size_t n) {  // geometrically, by at most 1 MB at a time (a sink held in memory)
   csv_.resize(std::max(used_ + n, std::min(2 * csv_.size(), csv_.size() + (1u << 20))) + 4096);
 }
 
@@ -47,7 +47,6 @@ void SeriesSink::header(const std::string& line) {
 }
 
 void SeriesSink::spill(bool all) {
-  constexpr std::size_t kHeld = 1 << 20;  // bytes
   if (csv_file_ && (all || used_ > kHeld)) {
     csv_file_->write(csv());
     used_ = 0;

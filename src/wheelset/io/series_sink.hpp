@@ -19,9 +19,12 @@ class SeriesSink {
   /// `binary`: keep the rows as doubles as well (for npy()).
   explicit SeriesSink(bool binary = false) : binary_(binary) {}
 
-  /// Streams the rows to `csv` (and to `npy` when binary) as they come, holding at most about 1 MB, so that a long
-  /// run's time series never sits whole in memory; the files are complete after finish(). Before header(). Without
-  /// it the rows stay in memory (csv(), npy()).
+  /// What a streaming sink holds at most after a row [bytes] (more is written to its files): small, so that
+  /// the buffer is reused from the processor's cache instead of growing into fresh memory.
+  static constexpr std::size_t kHeld = std::size_t{64} << 10;
+  /// Streams the rows to `csv` (and to `npy` when binary) as they come, holding at most about kHeld, so that a
+  /// long run's time series never sits whole in memory; the files are complete after finish(). Before header().
+  /// Without it the rows stay in memory (csv(), npy()).
   void stream_to(core::AtomicFile* csv, core::AtomicFile* npy);
   /// Streaming: writes what is held and the .npy header with the final row count (the files can be committed).
   void finish();
