@@ -46,6 +46,7 @@ Fastsim::Fastsim(const FastsimOptions& options) : options_(options) {
   const int blocks = (ny + kLanes - 1) / kLanes;
   grid_x_.assign(static_cast<std::size_t>(blocks * nx * kLanes), 0.0);
   grid_bound_.assign(grid_x_.size(), 0.0);
+  grid_bound2_.assign(grid_x_.size(), 0.0);
   const double dyh = 2.0 / ny;
   double integral = 0.0;
   for (int j = 0; j < ny; ++j) {
@@ -60,6 +61,7 @@ Fastsim::Fastsim(const FastsimOptions& options) : options_(options) {
       const auto i = static_cast<std::size_t>(((j / kLanes) * nx + k) * kLanes + j % kLanes);
       grid_x_[i] = xh;
       grid_bound_[i] = options_.bound == FastsimBound::parabolic ? q : std::sqrt(q);
+      grid_bound2_[i] = grid_bound_[i] * grid_bound_[i];
       strip += grid_bound_[i];
     }
     integral += strip * (2.0 * sh / nx) * dyh;
@@ -94,44 +96,37 @@ CreepForce Fastsim::evaluate(const Creepage& s, const ContactInput& c) const {
 
 namespace {
 
-// One block of kLanes strips marched element by element on the precomputed grid (gx, gb: kLanes values per
-// element), the loop-carried chains of its strips side by side; adds each strip's sums of p_x, p_y and the moment
-// arm to sx, sy, sm. The vector version computes the slip projection's factor g/|p| for both lanes of a register
-// when either slips and keeps it only where |p| exceeds the bound (f = 1 elsewhere); the scalar version computes
-// it lane by lane. Both do the same operations in the same order on each lane (IEEE sqrt and division are
-// correctly rounded, and this file is compiled without fused multiply-adds: contact/CMakeLists.txt), so they give
-// the same bits.
+// One block of kLanes strips marched element by element on the precomputed grid (gx: x / a, gb and gb2: the
+// bound's shape and its square, kLanes values per element), the loop-carried chains of its strips side by side;
+// adds each strip's sums of p_x, p_y and x p_y / a to sx, sy, sg. Element k moves the traction by dpx in x and by
+// c0 + c1 x_k / a in y (the strip's rates times the element length, the first element half of it: d0, e0, e1); the
+// vector version computes the slip projection's factor g/|p| for both lanes of a register when either slips and
+// keeps it only where |p| exceeds the bound (f = 1 elsewhere); the scalar version computes it lane by lane. Both
+// do the same operations in the same order on each lane (IEEE sqrt and division are correctly rounded, and this
+// file is compiled without fused multiply-adds: contact/CMakeLists.txt), so they give the same bits.
 struct Block {
-  double y[kLanes], dx[kLanes], rate_x[kLanes];
-  double sx[kLanes] = {}, sy[kLanes] = {}, sm[kLanes] = {};
+  double dpx[kLanes], c0[kLanes], c1[kLanes];  // per element (k >= 1)
+  double d0[kLanes], e0[kLanes], e1[kLanes];   // the first, half element
+  double sx[kLanes] = {}, sy[kLanes] = {}, sg[kLanes] = {};
 };
 
 #if defined(__SSE2__)
 // SSE2 (every x86-64): two lanes per register. The march is bound by the latency of the square root and the
 // division in the slip area, which five registers of chains overlap (bench/README.md, session 12).
-void march_block(Block& B, const double* gx, const double* gb, int nx, double a, double gmax, double uy,
-                 double uphi) {
+void march_block(Block& B, const double* gx, const double* gb, const double* gb2, int nx, double gmax) {
   constexpr int R = kLanes / 2;  // registers
-  const __m128d va = _mm_set1_pd(a), vg = _mm_set1_pd(gmax), vuy = _mm_set1_pd(uy), vuphi = _mm_set1_pd(uphi),
-                half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0);
-  __m128d y[R], dx[R], rx[R], px[R], py[R], sx[R], sy[R], sm[R];
-  for (int r = 0; r < R; ++r) {
-    y[r] = _mm_loadu_pd(B.y + 2 * r);
-    dx[r] = _mm_loadu_pd(B.dx + 2 * r);
-    rx[r] = _mm_loadu_pd(B.rate_x + 2 * r);
-    px[r] = py[r] = sx[r] = sy[r] = sm[r] = _mm_setzero_pd();
-  }
-  for (int k = 0; k < nx; ++k, gx += kLanes, gb += kLanes) {
-    const __m128d step = _mm_set1_pd(k == 0 ? 0.5 : 1.0);  // from the leading edge: half an element
+  const __m128d vg = _mm_set1_pd(gmax), vg2 = _mm_set1_pd(gmax * gmax), one = _mm_set1_pd(1.0);
+  __m128d px[R], py[R], sx[R], sy[R], sg[R];
+  for (int r = 0; r < R; ++r) px[r] = py[r] = sx[r] = sy[r] = sg[r] = _mm_setzero_pd();
+  auto element = [&](const double* dpx, const double* c0, const double* c1) {
     for (int r = 0; r < R; ++r) {
-      const __m128d x = _mm_mul_pd(va, _mm_loadu_pd(gx + 2 * r));
-      const __m128d h = _mm_mul_pd(step, dx[r]);
-      px[r] = _mm_sub_pd(px[r], _mm_mul_pd(h, rx[r]));
-      py[r] = _mm_sub_pd(py[r], _mm_mul_pd(h, _mm_add_pd(vuy, _mm_mul_pd(vuphi, _mm_add_pd(x, _mm_mul_pd(half, h))))));
-      const __m128d g = _mm_mul_pd(vg, _mm_loadu_pd(gb + 2 * r));
+      const __m128d x = _mm_loadu_pd(gx + 2 * r);
+      px[r] = _mm_sub_pd(px[r], _mm_loadu_pd(dpx + 2 * r));
+      py[r] = _mm_sub_pd(py[r], _mm_add_pd(_mm_loadu_pd(c0 + 2 * r), _mm_mul_pd(_mm_loadu_pd(c1 + 2 * r), x)));
       const __m128d m2 = _mm_add_pd(_mm_mul_pd(px[r], px[r]), _mm_mul_pd(py[r], py[r]));
-      const __m128d slip = _mm_cmpgt_pd(m2, _mm_mul_pd(g, g));
+      const __m128d slip = _mm_cmpgt_pd(m2, _mm_mul_pd(vg2, _mm_loadu_pd(gb2 + 2 * r)));
       if (_mm_movemask_pd(slip) != 0) {
+        const __m128d g = _mm_mul_pd(vg, _mm_loadu_pd(gb + 2 * r));
         const __m128d q = _mm_div_pd(g, _mm_sqrt_pd(m2));  // used only where slipping (elsewhere it may be 0/0)
         const __m128d f = _mm_or_pd(_mm_and_pd(slip, q), _mm_andnot_pd(slip, one));
         px[r] = _mm_mul_pd(px[r], f);
@@ -139,60 +134,76 @@ void march_block(Block& B, const double* gx, const double* gb, int nx, double a,
       }
       sx[r] = _mm_add_pd(sx[r], px[r]);
       sy[r] = _mm_add_pd(sy[r], py[r]);
-      sm[r] = _mm_add_pd(sm[r], _mm_sub_pd(_mm_mul_pd(x, py[r]), _mm_mul_pd(y[r], px[r])));
+      sg[r] = _mm_add_pd(sg[r], _mm_mul_pd(x, py[r]));
     }
-  }
+    gx += kLanes;
+    gb += kLanes;
+    gb2 += kLanes;
+  };
+  element(B.d0, B.e0, B.e1);  // the first, half element
+  for (int k = 1; k < nx; ++k) element(B.dpx, B.c0, B.c1);
   for (int r = 0; r < R; ++r) {
     _mm_storeu_pd(B.sx + 2 * r, sx[r]);
     _mm_storeu_pd(B.sy + 2 * r, sy[r]);
-    _mm_storeu_pd(B.sm + 2 * r, sm[r]);
+    _mm_storeu_pd(B.sg + 2 * r, sg[r]);
   }
 }
+
 #else
-void march_block(Block& B, const double* gx, const double* gb, int nx, double a, double gmax, double uy,
-                 double uphi) {
+void march_block(Block& B, const double* gx, const double* gb, const double* gb2, int nx, double gmax) {
+  const double g2max = gmax * gmax;
   double px[kLanes] = {}, py[kLanes] = {};
-  for (int k = 0; k < nx; ++k, gx += kLanes, gb += kLanes) {
-    const double step = k == 0 ? 0.5 : 1.0;  // from the leading edge: half an element
+  for (int k = 0; k < nx; ++k, gx += kLanes, gb += kLanes, gb2 += kLanes) {
+    const bool first = k == 0;
     for (int l = 0; l < kLanes; ++l) {
-      const double x = a * gx[l];
-      const double h = step * B.dx[l];
-      px[l] -= h * B.rate_x[l];
-      py[l] -= h * (uy + uphi * (x + 0.5 * h));
-      const double g = gmax * gb[l];
+      px[l] -= first ? B.d0[l] : B.dpx[l];
+      py[l] -= (first ? B.e0[l] : B.c0[l]) + (first ? B.e1[l] : B.c1[l]) * gx[l];
       const double m2 = px[l] * px[l] + py[l] * py[l];
-      const double f = m2 > g * g ? g / std::sqrt(m2) : 1.0;  // slip: scale back onto the bound
-      px[l] *= f;
-      py[l] *= f;
+      if (m2 > g2max * gb2[l]) {  // slip: scale back onto the bound
+        const double f = gmax * gb[l] / std::sqrt(m2);
+        px[l] *= f;
+        py[l] *= f;
+      }
       B.sx[l] += px[l];
       B.sy[l] += py[l];
-      B.sm[l] += x * py[l] - B.y[l] * px[l];
+      B.sg[l] += gx[l] * py[l];
     }
   }
 }
 #endif
 
 // Strips are marched in blocks of kLanes independent lanes (march_block). Lanes past the last strip have zero
-// length and zero bound, and contribute nothing.
+// length and zero bound, and contribute nothing. Along a strip at y, p_x moves by (ux - uphi y) and p_y by
+// (uy + uphi x) per unit of -x; over an element of length h ending at x (from the leading edge) that is
+// h (ux - uphi y) and h (uy + uphi (x + h/2)) = h (uy + uphi h/2) + (h uphi a) x / a. The moment's sum
+// sum (x p_y - y p_x) is a sum(x/a p_y) - y sum(p_x), y being constant along the strip.
 CreepForce march(const std::vector<double>& strip_y, const std::vector<double>& strip_half, const double* grid_x,
-                 const double* grid_bound, int nx, double a, double b, double gmax, double ux, double uy, double uphi) {
+                 const double* grid_bound, const double* grid_bound2, int nx, double a, double b, double gmax,
+                 double ux, double uy, double uphi) {
   const int ny = static_cast<int>(strip_y.size());
   double Fx = 0.0, Fy = 0.0, Mz = 0.0;
   for (int j0 = 0; j0 < ny; j0 += kLanes) {
     Block B;
+    double y[kLanes], dx[kLanes];
     for (int l = 0; l < kLanes; ++l) {
       const int j = j0 + l;
       const bool live = j < ny;
-      B.y[l] = b * (live ? strip_y[static_cast<std::size_t>(j)] : 0.0);
-      B.dx[l] = 2.0 * a * (live ? strip_half[static_cast<std::size_t>(j)] : 0.0) / nx;
-      B.rate_x[l] = ux - uphi * B.y[l];  // d p_x / d(-x), constant along the strip
+      y[l] = b * (live ? strip_y[static_cast<std::size_t>(j)] : 0.0);
+      dx[l] = 2.0 * a * (live ? strip_half[static_cast<std::size_t>(j)] : 0.0) / nx;
+      const double rate_x = ux - uphi * y[l], h0 = 0.5 * dx[l];
+      B.dpx[l] = dx[l] * rate_x;
+      B.c0[l] = dx[l] * (uy + uphi * (0.5 * dx[l]));
+      B.c1[l] = dx[l] * uphi * a;
+      B.d0[l] = h0 * rate_x;
+      B.e0[l] = h0 * (uy + uphi * (0.5 * h0));
+      B.e1[l] = h0 * uphi * a;
     }
     const std::size_t at = static_cast<std::size_t>(j0) * static_cast<std::size_t>(nx);
-    march_block(B, grid_x + at, grid_bound + at, nx, a, gmax, uy, uphi);
+    march_block(B, grid_x + at, grid_bound + at, grid_bound2 + at, nx, gmax);
     for (int l = 0; l < kLanes; ++l) {
-      Fx += B.sx[l] * B.dx[l];
-      Fy += B.sy[l] * B.dx[l];
-      Mz += B.sm[l] * B.dx[l];
+      Fx += B.sx[l] * dx[l];
+      Fy += B.sy[l] * dx[l];
+      Mz += (a * B.sg[l] - y[l] * B.sx[l]) * dx[l];
     }
   }
   const double dy = 2.0 * b / ny;
@@ -209,8 +220,8 @@ CreepForce Fastsim::evaluate_with_flexibilities(const Creepage& s, const Contact
                                  L.L3));
   const double gmax = c.mu * c.N / (c.a * c.b * bound_integral_);  // mu p0
   const double ux = s.xi / L.L1, uy = s.eta / L.L2, uphi = s.phi / L.L3;
-  return march(strip_y_, strip_half_, grid_x_.data(), grid_bound_.data(), options_.elements, c.a, c.b, gmax, ux, uy,
-               uphi);
+  return march(strip_y_, strip_half_, grid_x_.data(), grid_bound_.data(), grid_bound2_.data(), options_.elements, c.a,
+               c.b, gmax, ux, uy, uphi);
 }
 
 }  // namespace wheelset::contact

@@ -106,8 +106,8 @@ class Fastsim final : public CreepLaw {
   std::vector<double> strip_half_;  // strip half-lengths a(y_j) / a
   double bound_integral_ = 0;       // discrete integral of the bound shape over the unit disc
   // The grid, which depends on the options only, in blocks of strips element by element (march()): the element
-  // centres x / a and the bound's shape there (0 in lanes past the last strip).
-  std::vector<double> grid_x_, grid_bound_;
+  // centres x / a, the bound's shape there and its square (0 in lanes past the last strip).
+  std::vector<double> grid_x_, grid_bound_, grid_bound2_;
 };
 
 }  // namespace wheelset::contact
