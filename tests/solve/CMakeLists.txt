@@ -1,1 +1,2 @@
-target_sources(wheelset_unit_tests PRIVATE integrator_test.cpp integrator_reuse_test.cpp simulate_extrema_test.cpp)
+target_sources(wheelset_unit_tests PRIVATE integrator_test.cpp integrator_reuse_test.cpp simulate_extrema_test.cpp
+                                          method_choice_test.cpp)

@@ -24,7 +24,8 @@ struct Oscillator : OdeSystem {
 };
 
 TEST(Integrator, EveryMethodIntegratesAnOscillatorToItsTolerance) {
-  for (Method m : {Method::fehlberg45, Method::dormand_prince, Method::cash_karp, Method::verner, Method::sdirk}) {
+  for (Method m : {Method::fehlberg45, Method::dormand_prince, Method::cash_karp, Method::verner, Method::sdirk,
+                   Method::esdirk}) {
     Oscillator o;
     o.w = 2.0;
     struct NoEvents : Oscillator {
@@ -127,7 +128,8 @@ TEST(Integrator, AStageThatCannotBeEvaluatedIsRetriedWithASmallerStep) {
       return true;
     }
   };
-  for (Method method : {Method::fehlberg45, Method::dormand_prince, Method::cash_karp, Method::verner, Method::sdirk}) {
+  for (Method method : {Method::fehlberg45, Method::dormand_prince, Method::cash_karp, Method::verner, Method::sdirk,
+                        Method::esdirk}) {
     Tethered sys;
     IntegratorOptions o;
     o.method = method;
@@ -202,7 +204,34 @@ TEST(Integrator, AStepThatStraddlesAJumpOfTheRightHandSideShrinksUntilItsEventIs
   }
 }
 
-TEST(Integrator, ImplicitMethodHandlesAStiffDecay) {
+// Each step's end against the exact solution, for every tolerance: with ARKODE's default Newton matrix (rebuilt
+// every 20 steps) stage solves passed inexact, and at rtol 1e-8 ESDIRK ended 4.9e-4 off, SDIRK 4.4e-5 (the error
+// estimate, from the same stages, did not see it); the matrix rebuilt at every step: 4.5e-8 and 1.3e-9.
+TEST(Integrator, ImplicitMethodsMeetTheirToleranceOnAnOscillator) {
+  struct Checked : Oscillator {
+    double worst = 0;
+    int num_events() const override { return 0; }
+    bool accepted(double t, const double* x) override {
+      worst = std::max(worst, std::abs(x[0] - std::cos(w * t)));
+      return true;
+    }
+  };
+  for (Method m : {Method::sdirk, Method::esdirk})
+    for (double rtol : {1e-6, 1e-8, 1e-10}) {
+      Checked sys;
+      sys.w = 2.0;
+      IntegratorOptions opt;
+      opt.method = m;
+      opt.rtol = rtol;
+      opt.atol = {1e-2 * rtol, 1e-2 * rtol};
+      Integrator in(sys, opt, 0.0, {1.0, 0.0});
+      std::vector<double> x;
+      ASSERT_EQ(in.advance(3.0, x).status, AdvanceStatus::reached);
+      EXPECT_LT(sys.worst, 10 * rtol) << method_name(m) << " at rtol " << rtol;
+    }
+}
+
+TEST(Integrator, ImplicitMethodsHandleAStiffDecay) {
   struct Stiff : OdeSystem {
     int size() const override { return 1; }
     bool rhs(double t, const double* x, double* d) override {
@@ -210,14 +239,16 @@ TEST(Integrator, ImplicitMethodHandlesAStiffDecay) {
       return true;
     }
   } sys;
-  IntegratorOptions opt;
-  opt.method = Method::sdirk;
-  opt.rtol = 1e-6;
-  Integrator in(sys, opt, 0.0, {0.0});
-  std::vector<double> x;
-  ASSERT_EQ(in.advance(1.0, x).status, AdvanceStatus::reached);
-  EXPECT_NEAR(x[0], std::cos(1.0), 1e-4);
-  EXPECT_LT(in.counts().steps, 2000);  // an explicit method needs > 1e5 steps for stability here
+  for (Method m : {Method::sdirk, Method::esdirk}) {
+    IntegratorOptions opt;
+    opt.method = m;
+    opt.rtol = 1e-6;
+    Integrator in(sys, opt, 0.0, {0.0});
+    std::vector<double> x;
+    ASSERT_EQ(in.advance(1.0, x).status, AdvanceStatus::reached) << method_name(m);
+    EXPECT_NEAR(x[0], std::cos(1.0), 1e-4) << method_name(m);
+    EXPECT_LT(in.counts().steps, 2000) << method_name(m);  // an explicit method needs > 1e5 steps for stability
+  }
 }
 
 TEST(Integrator, BadOptionsAreInputErrors) {

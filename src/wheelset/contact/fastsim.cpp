@@ -148,7 +148,6 @@ void march_block(Block& B, const double* gx, const double* gb, const double* gb2
     _mm_storeu_pd(B.sg + 2 * r, sg[r]);
   }
 }
-
 #else
 void march_block(Block& B, const double* gx, const double* gb, const double* gb2, int nx, double gmax) {
   const double g2max = gmax * gmax;

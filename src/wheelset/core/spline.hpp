@@ -10,6 +10,7 @@
 // Evaluation never allocates. Outside [x_front, x_back] the end cubic is extrapolated (callers that care check the
 // range themselves).
 
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -83,6 +84,26 @@ inline Eval3 hermite3(double x, double x0, double x1, double f0, double s0, doub
   const double e00 = 12 * t - 6, e10 = 6 * t - 4, e01 = -12 * t + 6, e11 = 6 * t - 2;
   return {h00 * f0 + h * h10 * s0 + h01 * f1 + h * h11 * s1, (d00 * f0 + d01 * f1) / h + d10 * s0 + d11 * s1,
           (e00 * f0 + e01 * f1) / (h * h) + (e10 * s0 + e11 * s1) / h};
+}
+
+/// The stationary points inside (0, 1) of the cubic Hermite on the unit interval with values f0, f1 and slopes
+/// v0, v1 (slopes per unit of that interval: the step's length times the rates): the roots of its derivative
+/// A s^2 + B s + C, in roots; returns how many (0 to 2).
+inline int hermite3_stationary(double f0, double v0, double f1, double v1, double roots[2]) {
+  const double A = 6 * (f0 - f1) + 3 * (v0 + v1), B = 6 * (f1 - f0) - 4 * v0 - 2 * v1, C = v0;
+  double r[2];
+  int n = 0;
+  if (std::abs(A) < 1e-14 * (std::abs(B) + std::abs(C))) {
+    if (B != 0) r[n++] = -C / B;
+  } else if (const double d = B * B - 4 * A * C; d >= 0) {
+    const double q = -0.5 * (B + std::copysign(std::sqrt(d), B));
+    if (q != 0) r[n++] = C / q;
+    r[n++] = q / A;
+  }
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    if (r[i] > 0 && r[i] < 1) roots[m++] = r[i];
+  return m;
 }
 
 /// Quintic Hermite segment on [x0, x1] with value, slope and second derivative at both ends (C2 when chained).

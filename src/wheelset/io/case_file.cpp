@@ -168,7 +168,7 @@ void read_simulation(Section& s, dynamics::ModelConfig& model, solve::Simulation
                                           "(raise output_interval or max_samples, or shorten end_time)",
                                           o.output_interval, o.end_time, o.end_time / o.output_interval, max_samples));
   o.integrator.method = solve::method_from_name(
-      s.choice("method", {"rkf45", "dormand-prince", "cash-karp", "verner", "sdirk"}, "cash-karp"));
+      s.choice("method", {"rkf45", "dormand-prince", "cash-karp", "verner", "sdirk", "esdirk", "auto"}, "auto"));
   o.integrator.rtol = s.positive("rtol", "-", 1e-6);
   o.integrator.atol = state_tolerances(model, s.positive("atol", "m or rad", 1e-8));
   o.integrator.max_step = s.non_negative("max_step", "s", 0.0);

@@ -95,6 +95,8 @@ nlohmann::json summary_json(const WheelsetModel& model, const solve::SimulationR
         {"failed_steps", r.counts.failed_steps},
         {"model_evaluations", r.evaluations},
         {"normal_force_iterations", r.normal_iterations}}},
+      {"method", std::string(solve::method_name(r.method))},
+      {"stiffness_ratio", finite_or_null(r.stiffness_ratio)},
       {"speed", model.config().speed},
       {"axle_load", model.axle_load()},
       {"wall_time", wall_seconds},

@@ -38,7 +38,10 @@ Method method_from_name(std::string_view name) {
   if (name == "cash-karp") return Method::cash_karp;
   if (name == "verner") return Method::verner;
   if (name == "sdirk") return Method::sdirk;
-  throw InputError(fmt::format("unknown integration method '{}' (known: rkf45, dormand-prince, cash-karp, verner, sdirk)", name));
+  if (name == "esdirk") return Method::esdirk;
+  if (name == "auto") return Method::automatic;
+  throw InputError(fmt::format(
+      "unknown integration method '{}' (known: rkf45, dormand-prince, cash-karp, verner, sdirk, esdirk, auto)", name));
 }
 
 std::string_view method_name(Method m) {
@@ -48,6 +51,8 @@ std::string_view method_name(Method m) {
     case Method::cash_karp: return "cash-karp";
     case Method::verner: return "verner";
     case Method::sdirk: return "sdirk";
+    case Method::esdirk: return "esdirk";
+    case Method::automatic: return "auto";
   }
   return "?";
 }
@@ -136,13 +141,20 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
   double* at = N_VGetArrayPointer(m.abstol);
   for (int i = 0; i < m.n; ++i) at[i] = options.atol.empty() ? 1e-9 : options.atol[i];
 
-  m.implicit = options.method == Method::sdirk;
+  m.implicit = options.method == Method::sdirk || options.method == Method::esdirk;
   if (m.implicit) {
     m.mem = ARKStepCreate(nullptr, &Impl::f, t0, m.y, m.ctx);
-    ARKStepSetTableNum(m.mem, ARKODE_SDIRK_5_3_4, ARKODE_ERK_NONE);
+    ARKStepSetTableNum(m.mem, options.method == Method::sdirk ? ARKODE_SDIRK_5_3_4 : ARKODE_ARK436L2SA_DIRK_6_3_4,
+                       ARKODE_ERK_NONE);
     m.A = SUNDenseMatrix(m.n, m.n, m.ctx);
     m.LS = SUNLinSol_Dense(m.y, m.A, m.ctx);
     ARKStepSetLinearSolver(m.mem, m.LS, m.A);
+    // The Newton matrix I - gamma J rebuilt at every step (the Jacobian itself is kept while it serves; a dense LU
+    // of at most 13 x 13). ARKODE's default, every 20 steps unless gamma moves by 20 %, let stage solves with a
+    // stale gamma pass the convergence test inexact: on x'' = -4x over 3 s at rtol 1e-8 ESDIRK ended 4.9e-4 off
+    // (SDIRK 5(4) 4.4e-5); rebuilt, 4.5e-8 and 1.3e-9 in as many steps (test
+    // Integrator.ImplicitMethodsMeetTheirToleranceOnAnOscillator).
+    ARKStepSetLSetupFrequency(m.mem, 1);
     ARKStepSetUserData(m.mem, &m);
     ARKStepSVtolerances(m.mem, options.rtol, m.abstol);
     ARKStepSetMaxNumSteps(m.mem, options.max_steps);
@@ -159,8 +171,8 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
     m.mem = ERKStepCreate(&Impl::f, t0, m.y, m.ctx);
     const ARKODE_ERKTableID table = options.method == Method::fehlberg45       ? ARKODE_FEHLBERG_6_4_5
                                     : options.method == Method::dormand_prince ? ARKODE_DORMAND_PRINCE_7_4_5
-                                    : options.method == Method::cash_karp      ? ARKODE_CASH_KARP_6_4_5
-                                                                               : ARKODE_VERNER_8_5_6;
+                                    : options.method == Method::verner         ? ARKODE_VERNER_8_5_6
+                                                                               : ARKODE_CASH_KARP_6_4_5;  // or auto
     ERKStepSetTableNum(m.mem, table);
     ERKStepSetUserData(m.mem, &m);
     ERKStepSVtolerances(m.mem, options.rtol, m.abstol);

@@ -37,11 +37,15 @@ class OdeSystem {
 enum class Method {
   fehlberg45,      ///< explicit Runge-Kutta-Fehlberg 4(5) (the paper's method)
   dormand_prince,  ///< explicit Dormand-Prince 5(4)
-  cash_karp,       ///< explicit Cash-Karp 4(5) (default: the fewest evaluations at equal accuracy, docs/model.md §5.7)
+  cash_karp,       ///< explicit Cash-Karp 4(5): the fewest evaluations at equal accuracy where not stiff (§5.7)
   verner,          ///< explicit Verner 6(5)
-  sdirk,           ///< implicit SDIRK 5(4) (ARKODE_SDIRK_5_3_4), dense Newton: for stiff cases
+  sdirk,           ///< implicit SDIRK 5(4) (ARKODE_SDIRK_5_3_4), dense Newton
+  esdirk,          ///< implicit ESDIRK 4(3) (ARKODE_ARK436L2SA_DIRK_6_3_4, L-stable), dense Newton: for stiff cases
+  automatic,       ///< "auto": chosen by the caller from the system's stiffness (solve::simulate, docs/model.md
+                   ///< §5.7, "Stiff runs"); an Integrator given it uses cash_karp
 };
-/// "rkf45" | "dormand-prince" | "cash-karp" | "verner" | "sdirk". Throws InputError listing the names.
+/// "rkf45" | "dormand-prince" | "cash-karp" | "verner" | "sdirk" | "esdirk" | "auto". Throws InputError listing
+/// the names.
 Method method_from_name(std::string_view name);
 std::string_view method_name(Method m);
 

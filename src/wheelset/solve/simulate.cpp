@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "wheelset/core/error.hpp"
 #include "wheelset/core/interrupt.hpp"
@@ -72,6 +74,13 @@ class WheelsetOde final : public OdeSystem {
     bool go_on = true;
     if (t > prev_t_) {
       const double h = t - prev_t_, tm = prev_t_ + 0.5 * h;
+      // The largest |y| inside the step, on the cubic Hermite of y and its rate at the ends (no evaluation): with
+      // long steps (an implicit method at low speed) the ends and the midpoint missed the peak by up to 0.16 um.
+      double roots[2];
+      const double y0 = prev_x_[dynamics::kY], y1 = x[dynamics::kY], v0 = h * prev_dx_[dynamics::kY],
+                   v1 = h * dx_[dynamics::kY];
+      for (int i = 0, n = core::hermite3_stationary(y0, v0, y1, v1, roots); i < n; ++i)
+        peak_abs_y = std::max(peak_abs_y, std::abs(core::hermite3(roots[i], 0, 1, y0, v0, y1, v1).f));
       for (int i = 0; i < n_; ++i) mid_x_[i] = 0.5 * (prev_x_[i] + x[i]) + 0.125 * h * (prev_dx_[i] - dx_[i]);
       ++aside_evaluations;
       if (a_.evaluate_aside(tm, mid_x_.data(), mid_dx_.data(), mid_)) go_on = observe(tm, mid_x_.data(), mid_);
@@ -94,21 +103,12 @@ class WheelsetOde final : public OdeSystem {
       const double p0 = prev_p_[k], p1 = scratch_.g.sample_y[k];
       if (!(p0 > lo && p0 < hi && p1 > lo && p1 < hi)) continue;
       const double v0 = h * position_rate(k, prev_t_, prev_x_.data()), v1 = h * position_rate(k, t, x);
-      // p(s) on s in [0, 1] (core::hermite3 with slopes v0, v1); its extremes are the roots of
-      // p'(s) = A s^2 + B s + C.
-      const double A = 6 * (p0 - p1) + 3 * (v0 + v1), B = 6 * (p1 - p0) - 4 * v0 - 2 * v1, C = v0;
+      // p(s) on s in [0, 1] (core::hermite3 with slopes v0, v1) and its extremes.
       auto p = [&](double s) { return core::hermite3(s, 0, 1, p0, v0, p1, v1).f; };
       double roots[2];
-      int n = 0;
-      if (std::abs(A) < 1e-14 * (std::abs(B) + std::abs(C))) {
-        if (B != 0) roots[n++] = -C / B;
-      } else if (const double d = B * B - 4 * A * C; d >= 0) {
-        const double q = -0.5 * (B + std::copysign(std::sqrt(d), B));
-        if (q != 0) roots[n++] = C / q;
-        roots[n++] = q / A;
-      }
+      const int n = core::hermite3_stationary(p0, v0, p1, v1, roots);
       for (int i = 0; i < n; ++i)
-        if (roots[i] > 0 && roots[i] < s_retry && (p(roots[i]) <= lo || p(roots[i]) >= hi)) s_retry = roots[i];
+        if (roots[i] < s_retry && (p(roots[i]) <= lo || p(roots[i]) >= hi)) s_retry = roots[i];
     }
     return s_retry < 1 ? s_retry * h : 0.0;
   }
@@ -123,6 +123,7 @@ class WheelsetOde final : public OdeSystem {
   /// Sees every accepted step (set by simulate); returns false to stop.
   std::function<bool(double, const double*, const Evaluation&)> observe;
   long aside_evaluations = 0;
+  double peak_abs_y = 0;  // the largest |y| inside the accepted steps (accepted())
 
  private:
   /// ARKODE evaluates the events and the right-hand side at the same (t, x) after each step (the root check and
@@ -157,6 +158,45 @@ Termination termination_of(ContactAutomaton::Reset::Stop s) {
 }
 
 }  // namespace
+
+// simulation.method = "auto" (docs/model.md §5.7, "Stiff runs"). The stiffness ratio at the initial state: the spectral radius
+// of the right-hand side's Jacobian over the angular frequency of its slowest oscillation (on the paper's case
+// ~33,400/V^2 with V in m/s: three creep-damped modes at -13,400/V ... -7,900/V 1/s against the hunting mode's
+// 0.40 V rad/s). Central differences with steps of 100 atol (the stability analysis's 1e-6 m for the default
+// atol), evaluated aside (the run's normal-force memory untouched); 0 where there is no oscillation.
+double stiffness_ratio(const ContactAutomaton& a, const std::vector<double>& x, const IntegratorOptions& o) {
+  const int n = static_cast<int>(x.size());
+  Eigen::MatrixXd J(n, n);
+  std::vector<double> xp = x, fp(x.size()), fm(x.size());
+  Evaluation e;
+  for (int j = 0; j < n; ++j) {
+    const double h = 100 * (o.atol.empty() ? 1e-9 : o.atol[static_cast<std::size_t>(j)]);
+    xp[j] = x[j] + h;
+    const bool up = a.evaluate_aside(0.0, xp.data(), fp.data(), e);
+    xp[j] = x[j] - h;
+    const bool down = a.evaluate_aside(0.0, xp.data(), fm.data(), e);
+    xp[j] = x[j];
+    if (!up || !down) return 0;  // (the initial state itself was evaluated: not expected)
+    for (int i = 0; i < n; ++i) J(i, j) = (fp[i] - fm[i]) / (2 * h);
+  }
+  const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();
+  double radius = 0, slowest = std::numeric_limits<double>::infinity();
+  for (const auto& l : lambda) radius = std::max(radius, std::abs(l));
+  for (const auto& l : lambda)
+    if (std::abs(l.imag()) > 1e-9 * radius) slowest = std::min(slowest, std::abs(l.imag()));
+  return std::isfinite(slowest) ? radius / slowest : 0.0;
+}
+
+// "auto" resolved: Cash-Karp, unless the stiffness ratio exceeds kStiff, where ESDIRK 4(3) with rtol a hundred and
+// atol ten times tighter. Measured on the paper's case over 300 m (docs/model.md §5.7, "Stiff runs"): from y = 4 mm
+// (no flange strikes) the implicit method took 2x (10 m/s) to 80x (1 m/s) less time; from 7 mm, with strikes,
+// 5x less at 5 m/s (12 strikes), 1.5x at 7 m/s (57), as much at 8 m/s (69, S = 520 at the equilibrium) and 1.8x
+// more at 10 m/s (84): every strike restarts it with a new Jacobian and short steps. Tighter, because the explicit
+// method, held at its stability bound, is far more accurate than its tolerance asks (4 pm in y over 150 s at
+// 2 m/s) and the implicit one at the same tolerance was not (0.05-0.33 um); so tightened, 3-15 nm (Cash-Karp's
+// own error at 30 m/s is ~40 nm).
+constexpr double kStiff = 500;
+constexpr double kImplicitRtol = 0.01, kImplicitAtol = 0.1;
 
 SimulationResult simulate(const WheelsetModel& model, const InitialState& initial, const SimulationOptions& opt,
                           const std::function<void(const Sample&)>& on_sample, const Monitor& monitor) {
@@ -216,6 +256,7 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     res.zeno_strikes = automaton.zeno_strikes();
     res.max_hop = automaton.max_hop();
     res.evaluations = automaton.evaluations() + ode.aside_evaluations;
+    res.max_abs_y = std::max(res.max_abs_y, ode.peak_abs_y);
     res.normal_iterations = automaton.iterations();
     return res;
   };
@@ -231,7 +272,18 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     throw InputError(fmt::format("the normal forces cannot be solved at the initial state (y = {} m, psi = {} rad)",
                                  initial.y, initial.psi));
   ode.start_step(0.0, x.data(), dx.data(), sample.e);
-  Integrator integ(ode, opt.integrator, 0.0, x);
+  IntegratorOptions integration = opt.integrator;
+  if (integration.method == Method::automatic) {
+    res.stiffness_ratio = stiffness_ratio(automaton, x, integration);
+    integration.method = res.stiffness_ratio > kStiff ? Method::esdirk : Method::cash_karp;
+    if (integration.method == Method::esdirk) {
+      integration.rtol *= kImplicitRtol;
+      for (double& a : integration.atol) a *= kImplicitAtol;
+    }
+    ode.aside_evaluations += 2 * static_cast<long>(x.size());
+  }
+  res.method = integration.method;
+  Integrator integ(ode, integration, 0.0, x);
   long k = 1;
   double t = 0;
   for (;;) {

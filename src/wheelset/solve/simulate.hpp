@@ -4,6 +4,7 @@
 // reason. A failed or blown-up integration is a result: it stops with a reason and keeps every sample so far.
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,6 +57,9 @@ struct SimulationResult {
   std::string message;              ///< the reason in words
   std::vector<EventRecord> events;
   IntegratorCounts counts;
+  Method method = Method::cash_karp;  ///< the integration method used ("auto" resolved)
+  /// "auto": the stiffness ratio at the initial state that chose the method (docs/model.md §5.7, "Stiff runs"); NaN otherwise.
+  double stiffness_ratio = std::numeric_limits<double>::quiet_NaN();
   long normal_iterations = 0;       ///< total normal-force iterations over all evaluations
   long evaluations = 0;             ///< model evaluations (right-hand sides, events and outputs)
   // Extrema over every accepted step, every event (before and after it) and every output sample: they do not
