@@ -117,10 +117,10 @@ RunRecord run_case(const Case& c, bool series, bool npy, const SeriesFiles* stre
   const double wall = seconds_since(t0);
   rec.summary = summary_json(model, r, wall);
   rec.termination = r.termination;
-  rec.line = fmt::format("{}: {} at t = {:.4f} s ({}); max |y| = {:.4g} m, max L/V = {:.3f} / {:.3f}; {} steps, "
-                         "{:.3f} s wall",
+  rec.line = fmt::format("{}: {} at t = {:.4f} s ({}); max |y| = {:.4g} m, max L/V = {:.3f} / {:.3f}; {} steps "
+                         "({}), {:.3f} s wall",
                          c.file.string(), solve::termination_name(r.termination), r.t_end, r.message, r.max_abs_y,
-                         r.max_LV[0], r.max_LV[1], r.counts.steps, wall);
+                         r.max_LV[0], r.max_LV[1], r.counts.steps, solve::method_name(r.method), wall);
   assess(rec, forces, series);
   take_series(rec, out, stream);
   return rec;
