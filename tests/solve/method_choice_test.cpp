@@ -1,5 +1,5 @@
-// simulation.method = "auto" (docs/model.md §5.7, "Stiff runs"): the implicit method where the creep damping makes the run stiff
-// for an explicit one, Cash-Karp elsewhere; at low speed both methods give the same motion.
+// simulation.method = "auto" (docs/model.md §5.7, "Stiff runs"): the implicit method where the creep damping makes
+// the run stiff for an explicit one, Cash-Karp elsewhere; at low speed both methods give the same motion.
 #include <gtest/gtest.h>
 
 #include <algorithm>

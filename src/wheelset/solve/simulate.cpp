@@ -159,11 +159,12 @@ Termination termination_of(ContactAutomaton::Reset::Stop s) {
 
 }  // namespace
 
-// simulation.method = "auto" (docs/model.md §5.7, "Stiff runs"). The stiffness ratio at the initial state: the spectral radius
-// of the right-hand side's Jacobian over the angular frequency of its slowest oscillation (on the paper's case
-// ~33,400/V^2 with V in m/s: three creep-damped modes at -13,400/V ... -7,900/V 1/s against the hunting mode's
-// 0.40 V rad/s). Central differences with steps of 100 atol (the stability analysis's 1e-6 m for the default
-// atol), evaluated aside (the run's normal-force memory untouched); 0 where there is no oscillation.
+// simulation.method = "auto" (docs/model.md §5.7, "Stiff runs"). The stiffness ratio at the initial state: the
+// spectral radius of the right-hand side's Jacobian over the angular frequency of its slowest oscillation (on the
+// paper's case ~33,400/V^2 with V in m/s: three creep-damped modes at -13,400/V ... -7,900/V 1/s against the
+// hunting mode's 0.40 V rad/s). Central differences with steps of 100 atol (the stability analysis's 1e-6 m for the
+// default atol), evaluated aside (the run's normal-force memory untouched); 0 where there is no oscillation or the
+// model cannot be evaluated next to the initial state (then Cash-Karp).
 double stiffness_ratio(const ContactAutomaton& a, const std::vector<double>& x, const IntegratorOptions& o) {
   const int n = static_cast<int>(x.size());
   Eigen::MatrixXd J(n, n);
@@ -176,7 +177,7 @@ double stiffness_ratio(const ContactAutomaton& a, const std::vector<double>& x, 
     xp[j] = x[j] - h;
     const bool down = a.evaluate_aside(0.0, xp.data(), fm.data(), e);
     xp[j] = x[j];
-    if (!up || !down) return 0;  // (the initial state itself was evaluated: not expected)
+    if (!up || !down) return 0;
     for (int i = 0; i < n; ++i) J(i, j) = (fp[i] - fm[i]) / (2 * h);
   }
   const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();

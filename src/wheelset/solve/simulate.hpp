@@ -58,7 +58,8 @@ struct SimulationResult {
   std::vector<EventRecord> events;
   IntegratorCounts counts;
   Method method = Method::cash_karp;  ///< the integration method used ("auto" resolved)
-  /// "auto": the stiffness ratio at the initial state that chose the method (docs/model.md §5.7, "Stiff runs"); NaN otherwise.
+  /// "auto": the stiffness ratio at the initial state that chose the method (docs/model.md §5.7, "Stiff runs");
+  /// NaN otherwise.
   double stiffness_ratio = std::numeric_limits<double>::quiet_NaN();
   long normal_iterations = 0;       ///< total normal-force iterations over all evaluations
   long evaluations = 0;             ///< model evaluations (right-hand sides, events and outputs)
