@@ -10,6 +10,7 @@
 #include "wheelset/analysis/stability.hpp"
 #include "wheelset/io/case_file.hpp"
 #include "wheelset/solve/simulate.hpp"
+#include "wheelset/solve/simulate_elastic.hpp"
 
 namespace wheelset::solve {
 namespace {
@@ -70,6 +71,36 @@ TEST(MethodChoice, AtLowSpeedTheImplicitRunFollowsTheExplicitOne) {
   EXPECT_LT(worst, 1e-8);
   EXPECT_NEAR(b.result.max_abs_y, a.result.max_abs_y, 2e-9);
   EXPECT_LT(b.result.counts.steps * 20, a.result.counts.steps);
+}
+
+// The same on the elastic contact (the ratio there ~1200 at 5 m/s; measured 5.9 nm apart in y over 20 s, 0.46 N
+// of 45 kN in N, max |y| 0.1 nm).
+TEST(MethodChoice, OnTheElasticContactTheImplicitRunFollowsTheExplicitOne) {
+  auto elastic = [](const std::string& method) {
+    const io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml",
+                                     {"simulation.speed=5", "simulation.end_time=20", "initial.y=0.004",
+                                      "simulation.output_interval=0.05", "contact.normal=\"elastic\"",
+                                      "simulation.method=\"" + method + "\""});
+    const dynamics::ElasticModel m(c.model, c.profiles, c.track);
+    Outcome r;
+    const ElasticResult res =
+        simulate_elastic(m, elastic_initial_vector(m, c.initial), c.simulation, [&](const ElasticSample& s) {
+          r.t.push_back(s.t);
+          r.y.push_back(s.x[dynamics::eY]);
+        });
+    r.result.method = res.method;
+    r.result.max_abs_y = res.max_abs_y;
+    r.result.counts = res.counts;
+    return r;
+  };
+  const Outcome a = elastic("cash-karp"), b = elastic("auto");
+  ASSERT_EQ(b.result.method, Method::esdirk);
+  ASSERT_EQ(a.t.size(), b.t.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.t.size(); ++i) worst = std::max(worst, std::abs(a.y[i] - b.y[i]));
+  EXPECT_LT(worst, 2e-8);
+  EXPECT_NEAR(b.result.max_abs_y, a.result.max_abs_y, 2e-9);
+  EXPECT_LT(b.result.counts.steps * 5, a.result.counts.steps);
 }
 
 }  // namespace

@@ -85,9 +85,10 @@ RunRecord run_elastic(const Case& c, bool series, bool npy, const SeriesFiles* s
   rec.termination = r.termination;
   rec.line = fmt::format(
       "{}: {} at t = {:.4f} s ({}); elastic contact: max |y| = {:.4g} m, max L/V = {:.3f} / {:.3f}, max "
-      "penetration {:.3g} mm, max lift {:.3g} / {:.3g} mm; {} steps, {:.3f} s wall",
+      "penetration {:.3g} mm, max lift {:.3g} / {:.3g} mm; {} steps ({}), {:.3f} s wall",
       c.file.string(), solve::termination_name(r.termination), r.t_end, r.message, r.max_abs_y, r.max_LV[0],
-      r.max_LV[1], r.max_penetration * 1e3, r.max_height[0] * 1e3, r.max_height[1] * 1e3, r.counts.steps, wall);
+      r.max_LV[1], r.max_penetration * 1e3, r.max_height[0] * 1e3, r.max_height[1] * 1e3, r.counts.steps,
+      solve::method_name(r.method), wall);
   assess(rec, forces, series);
   take_series(rec, out, stream);
   return rec;

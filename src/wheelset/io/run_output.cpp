@@ -174,6 +174,8 @@ nlohmann::json elastic_summary_json(const dynamics::ElasticModel& model, const s
         {"rhs_evaluations", r.counts.rhs_evaluations},
         {"failed_steps", r.counts.failed_steps},
         {"model_evaluations", r.evaluations}}},
+      {"method", std::string(solve::method_name(r.method))},
+      {"stiffness_ratio", finite_or_null(r.stiffness_ratio)},
       {"speed", model.inputs().speed},
       {"axle_load", model.axle_load()},
       {"wall_time", wall_seconds},

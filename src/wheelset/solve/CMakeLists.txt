@@ -1,1 +1,1 @@
-target_sources(wheelset_lib PRIVATE integrator.cpp nonlinear.cpp simulate.cpp simulate_elastic.cpp)
+target_sources(wheelset_lib PRIVATE integrator.cpp method_choice.cpp nonlinear.cpp simulate.cpp simulate_elastic.cpp)

@@ -2,14 +2,13 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "wheelset/core/error.hpp"
 #include "wheelset/core/interrupt.hpp"
 #include "wheelset/core/spline.hpp"
+#include "wheelset/solve/method_choice.hpp"
 
 namespace wheelset::solve {
 
@@ -159,46 +158,6 @@ Termination termination_of(ContactAutomaton::Reset::Stop s) {
 
 }  // namespace
 
-// simulation.method = "auto" (docs/model.md §5.7, "Stiff runs"). The stiffness ratio at the initial state: the
-// spectral radius of the right-hand side's Jacobian over the angular frequency of its slowest oscillation (on the
-// paper's case ~33,400/V^2 with V in m/s: three creep-damped modes at -13,400/V ... -7,900/V 1/s against the
-// hunting mode's 0.40 V rad/s). Central differences with steps of 100 atol (the stability analysis's 1e-6 m for the
-// default atol), evaluated aside (the run's normal-force memory untouched); 0 where there is no oscillation or the
-// model cannot be evaluated next to the initial state (then Cash-Karp).
-double stiffness_ratio(const ContactAutomaton& a, const std::vector<double>& x, const IntegratorOptions& o) {
-  const int n = static_cast<int>(x.size());
-  Eigen::MatrixXd J(n, n);
-  std::vector<double> xp = x, fp(x.size()), fm(x.size());
-  Evaluation e;
-  for (int j = 0; j < n; ++j) {
-    const double h = 100 * (o.atol.empty() ? 1e-9 : o.atol[static_cast<std::size_t>(j)]);
-    xp[j] = x[j] + h;
-    const bool up = a.evaluate_aside(0.0, xp.data(), fp.data(), e);
-    xp[j] = x[j] - h;
-    const bool down = a.evaluate_aside(0.0, xp.data(), fm.data(), e);
-    xp[j] = x[j];
-    if (!up || !down) return 0;
-    for (int i = 0; i < n; ++i) J(i, j) = (fp[i] - fm[i]) / (2 * h);
-  }
-  const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();
-  double radius = 0, slowest = std::numeric_limits<double>::infinity();
-  for (const auto& l : lambda) radius = std::max(radius, std::abs(l));
-  for (const auto& l : lambda)
-    if (std::abs(l.imag()) > 1e-9 * radius) slowest = std::min(slowest, std::abs(l.imag()));
-  return std::isfinite(slowest) ? radius / slowest : 0.0;
-}
-
-// "auto" resolved: Cash-Karp, unless the stiffness ratio exceeds kStiff, where ESDIRK 4(3) with rtol a hundred and
-// atol ten times tighter. Measured on the paper's case over 300 m (docs/model.md §5.7, "Stiff runs"): from y = 4 mm
-// (no flange strikes) the implicit method took 2x (10 m/s) to 80x (1 m/s) less time; from 7 mm, with strikes,
-// 5x less at 5 m/s (12 strikes), 1.5x at 7 m/s (57), as much at 8 m/s (69, S = 520 at the equilibrium) and 1.8x
-// more at 10 m/s (84): every strike restarts it with a new Jacobian and short steps. Tighter, because the explicit
-// method, held at its stability bound, is far more accurate than its tolerance asks (4 pm in y over 150 s at
-// 2 m/s) and the implicit one at the same tolerance was not (0.05-0.33 um); so tightened, 3-15 nm (Cash-Karp's
-// own error at 30 m/s is ~40 nm).
-constexpr double kStiff = 500;
-constexpr double kImplicitRtol = 0.01, kImplicitAtol = 0.1;
-
 SimulationResult simulate(const WheelsetModel& model, const InitialState& initial, const SimulationOptions& opt,
                           const std::function<void(const Sample&)>& on_sample, const Monitor& monitor) {
   require_positive(opt.end_time, "simulation end time", "s");
@@ -274,13 +233,12 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
                                  initial.y, initial.psi));
   ode.start_step(0.0, x.data(), dx.data(), sample.e);
   IntegratorOptions integration = opt.integrator;
-  if (integration.method == Method::automatic) {
-    res.stiffness_ratio = stiffness_ratio(automaton, x, integration);
-    integration.method = res.stiffness_ratio > kStiff ? Method::esdirk : Method::cash_karp;
-    if (integration.method == Method::esdirk) {
-      integration.rtol *= kImplicitRtol;
-      for (double& a : integration.atol) a *= kImplicitAtol;
-    }
+  if (integration.method == Method::automatic) {  // at the initial state, aside (the normal-force memory untouched)
+    Evaluation e;
+    res.stiffness_ratio = stiffness_ratio(
+        [&](const double* xs, double* dxs) { return automaton.evaluate_aside(0.0, xs, dxs, e); }, x,
+        integration.atol);
+    integration = automatic_choice(integration, res.stiffness_ratio);
     ode.aside_evaluations += 2 * static_cast<long>(x.size());
   }
   res.method = integration.method;

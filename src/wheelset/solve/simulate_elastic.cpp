@@ -7,6 +7,8 @@
 
 #include "wheelset/core/error.hpp"
 #include "wheelset/core/interrupt.hpp"
+#include "wheelset/core/spline.hpp"
+#include "wheelset/solve/method_choice.hpp"
 #include "wheelset/solve/nonlinear.hpp"
 
 namespace wheelset::solve {
@@ -101,11 +103,25 @@ class ElasticOde final : public OdeSystem {
   }
   bool accepted(double t, const double* x) override {
     if (!cached(t, x)) return true;
+    if (t > prev_t_) {  // the largest |y| inside the step, on the cubic Hermite of y and its rate (as simulate's)
+      const double h = t - prev_t_, y1 = x[dynamics::eY], v1 = h * dx_[dynamics::eY], v0 = h * prev_v_;
+      double roots[2];
+      for (int i = 0, n = core::hermite3_stationary(prev_y_, v0, y1, v1, roots); i < n; ++i)
+        peak_abs_y = std::max(peak_abs_y, std::abs(core::hermite3(roots[i], 0, 1, prev_y_, v0, y1, v1).f));
+    }
+    start_step(t, x, dx_.data());
     return observe(t, x, e_);
+  }
+  /// The start of the next step (the initial state, an accepted step's end, an event): its y and rate.
+  void start_step(double t, const double* x, const double* dx) {
+    prev_t_ = t;
+    prev_y_ = x[dynamics::eY];
+    prev_v_ = dx[dynamics::eY];
   }
   /// Sees every accepted step; returns false to stop.
   std::function<bool(double, const double*, const ElasticEvaluation&)> observe;
   long evaluations = 0;
+  double peak_abs_y = 0;  // the largest |y| inside the accepted steps
 
  private:
   bool cached(double t, const double* x) {
@@ -122,6 +138,7 @@ class ElasticOde final : public OdeSystem {
   ElasticEvaluation e_;
   double last_g_[kWitnesses] = {-1, -1, -1e-3, -1e-3, -1, -1};
   std::vector<double> dx_, x_;
+  double prev_t_ = 0, prev_y_ = 0, prev_v_ = 0;
   double t_ = 0;
   bool valid_ = false, ok_ = false;
 };
@@ -137,8 +154,17 @@ ElasticResult simulate_elastic(const ElasticModel& model, const std::vector<doub
   WHEELSET_ASSERT(static_cast<int>(x0.size()) == model.state_size());
   ElasticOde ode(model);
   std::vector<double> x = x0, dx(x.size());
-  Integrator integ(ode, opt.integrator, 0.0, x);
   ElasticResult res;
+  IntegratorOptions integration = opt.integrator;
+  if (integration.method == Method::automatic) {
+    ElasticEvaluation e;
+    res.stiffness_ratio = stiffness_ratio(
+        [&](const double* xs, double* dxs) { return model.evaluate(0.0, xs, dxs, e); }, x, integration.atol);
+    integration = automatic_choice(integration, res.stiffness_ratio);
+    ode.evaluations += 2 * static_cast<long>(x.size());
+  }
+  res.method = integration.method;
+  Integrator integ(ode, integration, 0.0, x);
   ElasticSample sample;
   bool flying[2] = {false, false};
   double lift_t[2] = {0, 0}, flight_max[2] = {0, 0};
@@ -184,6 +210,7 @@ ElasticResult simulate_elastic(const ElasticModel& model, const std::vector<doub
     res.message = std::move(message);
     res.counts = integ.counts();
     res.evaluations = ode.evaluations;
+    res.max_abs_y = std::max(res.max_abs_y, ode.peak_abs_y);
     for (int i = 0; i < 2; ++i) {
       if (flying[i]) res.flight_time[i] += t - lift_t[i];
       res.max_height[i] = std::max(res.max_height[i], flight_max[i]);
@@ -196,6 +223,7 @@ ElasticResult simulate_elastic(const ElasticModel& model, const std::vector<doub
   };
 
   if (!emit(0.0)) throw InputError("the elastic model cannot be evaluated at the initial state");
+  ode.start_step(0.0, x.data(), dx.data());
   for (int i = 0; i < 2; ++i) {
     flying[i] = sample.e.height[i] > 0;
     lift_t[i] = 0;
@@ -220,6 +248,7 @@ ElasticResult simulate_elastic(const ElasticModel& model, const std::vector<doub
         return finish(Termination::model_failure, t, "the elastic model failed at an event");
       }
       record(x.data(), e);
+      ode.start_step(t, x.data(), dx.data());
       for (int i = 0; i < 2; ++i) {
         const int lift = r.events[static_cast<std::size_t>(i)];
         if (lift > 0 && !flying[i]) {

@@ -7,6 +7,7 @@
 // with integrator_failure.
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,8 +29,11 @@ struct ElasticResult {
   std::string message;
   std::vector<EventRecord> events;
   IntegratorCounts counts;
+  Method method = Method::cash_karp;  ///< the integration method used ("auto" resolved)
+  /// "auto": the stiffness ratio at the initial state that chose the method; NaN otherwise.
+  double stiffness_ratio = std::numeric_limits<double>::quiet_NaN();
   long evaluations = 0;
-  // Extrema over every accepted step's end and every output sample.
+  // Extrema over every accepted step's end, every event and every output sample (max |y| also inside the steps).
   double max_abs_y = 0;                    ///< [m]
   double max_LV[2] = {0, 0};               ///< per wheel [-]
   double min_N[2] = {1e300, 1e300};        ///< per wheel [N]
