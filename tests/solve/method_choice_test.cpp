@@ -31,6 +31,18 @@ Outcome run(std::vector<std::string> set) {
   return r;
 }
 
+// b (auto) took the implicit method, follows a (Cash-Karp) within y_bound at every sample and in max |y|, in at
+// least `fewer` times fewer steps.
+void expect_same_motion(const Outcome& a, const Outcome& b, double y_bound, long fewer) {
+  ASSERT_EQ(b.result.method, Method::esdirk);
+  ASSERT_EQ(a.t.size(), b.t.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.t.size(); ++i) worst = std::max(worst, std::abs(a.y[i] - b.y[i]));
+  EXPECT_LT(worst, y_bound);
+  EXPECT_NEAR(b.result.max_abs_y, a.result.max_abs_y, 2e-9);
+  EXPECT_LT(b.result.counts.steps * fewer, a.result.counts.steps);
+}
+
 // The ratio that chooses is the linear analysis's: the spectral radius (creep damping, ~13,400/V 1/s) over the
 // hunting mode's angular frequency (~0.40 V rad/s), here at the run's initial state (y = 6 mm) instead of the
 // equilibrium: measured 18 % below the equilibrium's at both speeds (6861 against 8347 at 2 m/s, 30.4 against 37.1).
@@ -63,14 +75,7 @@ TEST(MethodChoice, AtLowSpeedTheImplicitRunFollowsTheExplicitOne) {
   std::vector<std::string> explicit_set = set, auto_set = set;
   explicit_set.push_back("simulation.method=\"cash-karp\"");
   auto_set.push_back("simulation.method=\"auto\"");
-  const Outcome a = run(explicit_set), b = run(auto_set);
-  ASSERT_EQ(b.result.method, Method::esdirk);
-  ASSERT_EQ(a.t.size(), b.t.size());
-  double worst = 0;
-  for (std::size_t i = 0; i < a.t.size(); ++i) worst = std::max(worst, std::abs(a.y[i] - b.y[i]));
-  EXPECT_LT(worst, 1e-8);
-  EXPECT_NEAR(b.result.max_abs_y, a.result.max_abs_y, 2e-9);
-  EXPECT_LT(b.result.counts.steps * 20, a.result.counts.steps);
+  expect_same_motion(run(explicit_set), run(auto_set), 1e-8, 20);
 }
 
 // The same on the elastic contact (the ratio there ~1200 at 5 m/s; measured 5.9 nm apart in y over 20 s, 0.46 N
@@ -93,14 +98,7 @@ TEST(MethodChoice, OnTheElasticContactTheImplicitRunFollowsTheExplicitOne) {
     r.result.counts = res.counts;
     return r;
   };
-  const Outcome a = elastic("cash-karp"), b = elastic("auto");
-  ASSERT_EQ(b.result.method, Method::esdirk);
-  ASSERT_EQ(a.t.size(), b.t.size());
-  double worst = 0;
-  for (std::size_t i = 0; i < a.t.size(); ++i) worst = std::max(worst, std::abs(a.y[i] - b.y[i]));
-  EXPECT_LT(worst, 2e-8);
-  EXPECT_NEAR(b.result.max_abs_y, a.result.max_abs_y, 2e-9);
-  EXPECT_LT(b.result.counts.steps * 5, a.result.counts.steps);
+  expect_same_motion(elastic("cash-karp"), elastic("auto"), 2e-8, 5);
 }
 
 }  // namespace
