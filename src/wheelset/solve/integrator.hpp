@@ -41,8 +41,8 @@ enum class Method {
   verner,          ///< explicit Verner 6(5)
   sdirk,           ///< implicit SDIRK 5(4) (ARKODE_SDIRK_5_3_4), dense Newton
   esdirk,          ///< implicit ESDIRK 4(3) (ARKODE_ARK436L2SA_DIRK_6_3_4, L-stable), dense Newton: for stiff cases
-  automatic,       ///< "auto": chosen by the caller from the system's stiffness (solve::simulate, docs/model.md
-                   ///< §5.7, "Stiff runs"); an Integrator given it uses cash_karp
+  automatic,       ///< "auto": chosen by the simulators from the run's stiffness (solve/method_choice.hpp,
+                   ///< docs/model.md §5.7 "Stiff runs"); an Integrator given it uses cash_karp
 };
 /// "rkf45" | "dormand-prince" | "cash-karp" | "verner" | "sdirk" | "esdirk" | "auto". Throws InputError listing
 /// the names.
