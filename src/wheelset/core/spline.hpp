@@ -10,6 +10,7 @@
 // Evaluation never allocates. Outside [x_front, x_back] the end cubic is extrapolated (callers that care check the
 // range themselves).
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <span>
@@ -103,6 +104,14 @@ inline int hermite3_stationary(double f0, double v0, double f1, double v1, doubl
   int m = 0;
   for (int i = 0; i < n; ++i)
     if (r[i] > 0 && r[i] < 1) roots[m++] = r[i];
+  return m;
+}
+
+/// The largest |f| at the stationary points inside (0, 1) of that cubic (hermite3_stationary); 0 if it has none.
+inline double hermite3_interior_max_abs(double f0, double v0, double f1, double v1) {
+  double roots[2], m = 0;
+  for (int i = 0, n = hermite3_stationary(f0, v0, f1, v1, roots); i < n; ++i)
+    m = std::max(m, std::abs(hermite3(roots[i], 0, 1, f0, v0, f1, v1).f));
   return m;
 }
 

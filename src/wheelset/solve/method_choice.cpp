@@ -17,7 +17,6 @@ namespace {
 // 30 m/s is ~40 nm).
 constexpr double kStiff = 500;
 constexpr double kImplicitRtol = 0.01, kImplicitAtol = 0.1;
-}  // namespace
 
 double stiffness_ratio(const RightHandSide& f, const std::vector<double>& x, const std::vector<double>& atol) {
   const int n = static_cast<int>(x.size());
@@ -41,8 +40,13 @@ double stiffness_ratio(const RightHandSide& f, const std::vector<double>& x, con
   return std::isfinite(slowest) ? radius / slowest : 0.0;
 }
 
-IntegratorOptions automatic_choice(IntegratorOptions o, double s) {
-  o.method = s > kStiff ? Method::esdirk : Method::cash_karp;
+}  // namespace
+
+IntegratorOptions resolve_method(IntegratorOptions o, const RightHandSide& f, const std::vector<double>& x,
+                                 double& stiffness) {
+  if (o.method != Method::automatic) return o;
+  stiffness = stiffness_ratio(f, x, o.atol);
+  o.method = stiffness > kStiff ? Method::esdirk : Method::cash_karp;
   if (o.method == Method::esdirk) {
     o.rtol *= kImplicitRtol;
     for (double& a : o.atol) a *= kImplicitAtol;

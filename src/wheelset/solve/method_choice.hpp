@@ -12,13 +12,12 @@ namespace wheelset::solve {
 /// The right-hand side at x into dxdt, without side effects on the run; false where it cannot be evaluated.
 using RightHandSide = std::function<bool(const double* x, double* dxdt)>;
 
-/// The spectral radius of f's Jacobian at x over the angular frequency of its slowest oscillation (its smallest
-/// |Im lambda| above 1e-9 of the radius): central differences with steps of 100 atol per state (1e-7 without
-/// atol), eigenvalues by Eigen. 0 where f has no oscillation at x or cannot be evaluated next to it.
-double stiffness_ratio(const RightHandSide& f, const std::vector<double>& x, const std::vector<double>& atol);
-
-/// The method and tolerances "auto" stands for at stiffness ratio s (the others unchanged): ESDIRK with rtol a
-/// hundred and atol ten times tighter above 500, otherwise Cash-Karp.
-IntegratorOptions automatic_choice(IntegratorOptions o, double s);
+/// The options a run integrates with: o itself, unless its method is "auto"; then the stiffness ratio of f at x
+/// into `stiffness` (the spectral radius of f's Jacobian over the angular frequency of its slowest oscillation, its
+/// smallest |Im lambda| above 1e-9 of the radius; central differences with steps of 100 atol per state, 1e-7
+/// without atol; eigenvalues by Eigen; 0 where f has no oscillation at x or cannot be evaluated next to it), and
+/// the method it stands for: ESDIRK with rtol a hundred and atol ten times tighter above 500, otherwise Cash-Karp.
+IntegratorOptions resolve_method(IntegratorOptions o, const RightHandSide& f, const std::vector<double>& x,
+                                 double& stiffness);
 
 }  // namespace wheelset::solve

@@ -73,13 +73,11 @@ class WheelsetOde final : public OdeSystem {
     bool go_on = true;
     if (t > prev_t_) {
       const double h = t - prev_t_, tm = prev_t_ + 0.5 * h;
-      // The largest |y| inside the step, on the cubic Hermite of y and its rate at the ends (no evaluation): with
-      // long steps (an implicit method at low speed) the ends and the midpoint missed the peak by up to 0.16 um.
-      double roots[2];
-      const double y0 = prev_x_[dynamics::kY], y1 = x[dynamics::kY], v0 = h * prev_dx_[dynamics::kY],
-                   v1 = h * dx_[dynamics::kY];
-      for (int i = 0, n = core::hermite3_stationary(y0, v0, y1, v1, roots); i < n; ++i)
-        peak_abs_y = std::max(peak_abs_y, std::abs(core::hermite3(roots[i], 0, 1, y0, v0, y1, v1).f));
+      // The largest |y| inside the step (no evaluation): with long steps (an implicit method at low speed) the ends
+      // and the midpoint missed the peak by up to 0.16 um.
+      const int y = dynamics::kY;
+      peak_abs_y =
+          std::max(peak_abs_y, core::hermite3_interior_max_abs(prev_x_[y], h * prev_dx_[y], x[y], h * dx_[y]));
       for (int i = 0; i < n_; ++i) mid_x_[i] = 0.5 * (prev_x_[i] + x[i]) + 0.125 * h * (prev_dx_[i] - dx_[i]);
       ++aside_evaluations;
       if (a_.evaluate_aside(tm, mid_x_.data(), mid_dx_.data(), mid_)) go_on = observe(tm, mid_x_.data(), mid_);
@@ -232,15 +230,14 @@ SimulationResult simulate(const WheelsetModel& model, const InitialState& initia
     throw InputError(fmt::format("the normal forces cannot be solved at the initial state (y = {} m, psi = {} rad)",
                                  initial.y, initial.psi));
   ode.start_step(0.0, x.data(), dx.data(), sample.e);
-  IntegratorOptions integration = opt.integrator;
-  if (integration.method == Method::automatic) {  // at the initial state, aside (the normal-force memory untouched)
-    Evaluation e;
-    res.stiffness_ratio = stiffness_ratio(
-        [&](const double* xs, double* dxs) { return automaton.evaluate_aside(0.0, xs, dxs, e); }, x,
-        integration.atol);
-    integration = automatic_choice(integration, res.stiffness_ratio);
-    ode.aside_evaluations += 2 * static_cast<long>(x.size());
-  }
+  Evaluation aside;  // "auto": the stiffness at the initial state, evaluated aside (the normal-force memory untouched)
+  const IntegratorOptions integration = resolve_method(
+      opt.integrator,
+      [&](const double* xs, double* dxs) {
+        ++ode.aside_evaluations;
+        return automaton.evaluate_aside(0.0, xs, dxs, aside);
+      },
+      x, res.stiffness_ratio);
   res.method = integration.method;
   Integrator integ(ode, integration, 0.0, x);
   long k = 1;

@@ -103,12 +103,9 @@ class ElasticOde final : public OdeSystem {
   }
   bool accepted(double t, const double* x) override {
     if (!cached(t, x)) return true;
-    if (t > prev_t_) {  // the largest |y| inside the step, on the cubic Hermite of y and its rate (as simulate's)
-      const double h = t - prev_t_, y1 = x[dynamics::eY], v1 = h * dx_[dynamics::eY], v0 = h * prev_v_;
-      double roots[2];
-      for (int i = 0, n = core::hermite3_stationary(prev_y_, v0, y1, v1, roots); i < n; ++i)
-        peak_abs_y = std::max(peak_abs_y, std::abs(core::hermite3(roots[i], 0, 1, prev_y_, v0, y1, v1).f));
-    }
+    if (const double h = t - prev_t_; h > 0)  // the largest |y| inside the step
+      peak_abs_y = std::max(peak_abs_y, core::hermite3_interior_max_abs(prev_y_, h * prev_v_, x[dynamics::eY],
+                                                                        h * dx_[dynamics::eY]));
     start_step(t, x, dx_.data());
     return observe(t, x, e_);
   }
@@ -155,14 +152,14 @@ ElasticResult simulate_elastic(const ElasticModel& model, const std::vector<doub
   ElasticOde ode(model);
   std::vector<double> x = x0, dx(x.size());
   ElasticResult res;
-  IntegratorOptions integration = opt.integrator;
-  if (integration.method == Method::automatic) {
-    ElasticEvaluation e;
-    res.stiffness_ratio = stiffness_ratio(
-        [&](const double* xs, double* dxs) { return model.evaluate(0.0, xs, dxs, e); }, x, integration.atol);
-    integration = automatic_choice(integration, res.stiffness_ratio);
-    ode.evaluations += 2 * static_cast<long>(x.size());
-  }
+  ElasticEvaluation aside;
+  const IntegratorOptions integration = resolve_method(
+      opt.integrator,
+      [&](const double* xs, double* dxs) {
+        ++ode.evaluations;
+        return model.evaluate(0.0, xs, dxs, aside);
+      },
+      x, res.stiffness_ratio);
   res.method = integration.method;
   Integrator integ(ode, integration, 0.0, x);
   ElasticSample sample;
