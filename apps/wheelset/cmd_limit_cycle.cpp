@@ -1,13 +1,12 @@
 // wheelset limit-cycle: outcome, amplitude and frequency of the motion for speeds x initial offsets, in parallel.
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <atomic>
-#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "parallel.hpp"
+#include "progress.hpp"
 #include "ranges.hpp"
 #include "wheelset/analysis/limit_cycle.hpp"
 #include "wheelset/core/error.hpp"
@@ -45,22 +44,18 @@ void run(const LimitCycleCliOptions& o) {
     for (double y0 : y0s) jobs.push_back({v, y0, {}});
   // Models are built per job (cheap: the geometry is shared and read-only).
   std::atomic<std::size_t> done{0};
-  std::mutex io_mutex;
-  const bool tty = ::isatty(2) != 0;
+  ProgressLine progress;
   std::exception_ptr error;
   try {
     parallel_for(jobs.size(), job_threads(o.jobs), [&](std::size_t i) {
       jobs[i].result = io::limit_cycle_run(c, jobs[i].speed, jobs[i].y0, o.distance);
       const std::size_t d = ++done;
-      if (tty) {
-        const std::lock_guard lock(io_mutex);
-        fmt::print(stderr, "\rlimit-cycle: {}/{} runs done", d, jobs.size());
-      }
+      progress.update([&] { return fmt::format("limit-cycle: {}/{} runs done", d, jobs.size()); });
     });
   } catch (...) {
     error = std::current_exception();
   }
-  if (tty) fmt::print(stderr, "\n");
+  progress.clear();
   if (error) std::rethrow_exception(error);
 
   nlohmann::json list = nlohmann::json::array(), file = nlohmann::json::array();

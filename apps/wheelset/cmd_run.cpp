@@ -1,9 +1,6 @@
 // wheelset run: time simulation of a case file.
 #include <fmt/format.h>
 
-#include <unistd.h>
-
-#include <chrono>
 #include <cstdlib>
 #include <functional>
 #include <optional>
@@ -12,6 +9,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "wheelset/core/atomic_file.hpp"
 #include "wheelset/core/error.hpp"
 #include "wheelset/io/case_file.hpp"
@@ -29,21 +27,6 @@ struct RunOptions {
   bool npy = false;
 };
 
-/// On a terminal, a progress line on standard error, redrawn at most twice a second: simulated time, share of the
-/// end time, wall time so far. Nothing otherwise (a pipe, a log file, a test).
-std::function<void(double)> progress_line(double end_time) {
-  if (!::isatty(2)) return {};
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  return [=, next = t0](double t) mutable {
-    const auto now = clock::now();
-    if (now < next) return;
-    next = now + std::chrono::milliseconds(500);
-    fmt::print(stderr, "\rrun: t = {:.3f} of {} s ({:.0f} %), {:.1f} s elapsed", t, end_time, 100 * t / end_time,
-               std::chrono::duration<double>(now - t0).count());
-  };
-}
-
 int run(const RunOptions& o) {
   if (o.out.empty()) throw InputError("--out must name the output folder (it is empty)");
   const io::Case c = io::read_case(o.case_file, o.set);
@@ -60,8 +43,17 @@ int run(const RunOptions& o) {
   std::optional<core::AtomicFile> npy;
   if (o.npy) npy.emplace(dir / "timeseries.npy");
   const io::SeriesFiles files{&csv, npy ? &*npy : nullptr};
-  io::RunRecord rec = io::run_case(c, true, o.npy, &files, progress_line(c.simulation.end_time));
-  if (::isatty(2)) fmt::print(stderr, "\r\033[K");  // the progress line, if any, gives way to the result
+  ProgressLine progress;
+  std::function<void(double)> on_time;
+  if (progress.shown())
+    on_time = [&, end = c.simulation.end_time](double t) {
+      progress.update([&] {
+        return fmt::format("run: t = {:.3f} of {} s ({:.0f} %), {:.1f} s elapsed", t, end, 100 * t / end,
+                           progress.elapsed());
+      });
+    };
+  io::RunRecord rec = io::run_case(c, true, o.npy, &files, on_time);
+  progress.clear();  // the progress line, if any, gives way to the result
   rec.summary["case"] = o.case_file;
   rec.summary["title"] = c.title;
   rec.summary["overrides"] = o.set;

@@ -3,10 +3,8 @@
 #include <fmt/format.h>
 
 #include <atomic>
-#include <chrono>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -14,6 +12,7 @@
 
 #include "commands.hpp"
 #include "parallel.hpp"
+#include "progress.hpp"
 #include "ranges.hpp"
 #include "wheelset/core/atomic_file.hpp"
 #include "wheelset/core/interrupt.hpp"
@@ -152,10 +151,9 @@ void run(const SweepOptions& o) {
         pending.push_back(&p);
     }
   const unsigned jobs = job_threads(o.jobs);
-  const auto t0 = std::chrono::steady_clock::now();
   std::atomic<int> done{0}, failed{0};
-  std::mutex print;
   if (!pending.empty()) {
+    ProgressLine progress;
     fmt::print(stderr, "sweep: {} points to run ({} already done, shard {}/{}, {} jobs)\n", pending.size(), skipped,
                shard, shards, jobs);
     parallel_for(pending.size(), jobs, [&](std::size_t i) {
@@ -169,12 +167,12 @@ void run(const SweepOptions& o) {
       core::write_file_atomic(io::point_file(dir, pending[i]->index), row.dump(2) + "\n");
       if (row["outcome"] == "error") ++failed;
       const int d = ++done;
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const std::lock_guard<std::mutex> lock(print);
-      fmt::print(stderr, "\rsweep: {}/{} done, {} failed, {:.0f} s elapsed, about {:.0f} s left   ", d,
-                 pending.size(), failed.load(), elapsed, elapsed / d * static_cast<double>(pending.size() - d));
+      progress.update([&] {
+        const double elapsed = progress.elapsed();
+        return fmt::format("sweep: {}/{} done, {} failed, {:.0f} s elapsed, about {:.0f} s left", d, pending.size(),
+                           failed.load(), elapsed, elapsed / d * static_cast<double>(pending.size() - d));
+      });
     });
-    fmt::print(stderr, "\n");
   }
   // The table of every point present (this shard's and any other's that has finished).
   std::vector<nlohmann::json> present;

@@ -117,6 +117,8 @@ TEST(CliSweep, ProductResumeShardsAndFailedPoints) {
   const auto whole = run_cli(common + " --jobs 2 --out '" + (dir / "whole").string() + "'");
   ASSERT_EQ(whole.code, 0) << whole.err;
   EXPECT_NE(whole.out.find("6 of 6 points present (4 end_time, 2 error)"), std::string::npos) << whole.out;
+  // Standard error is a file here: no progress line (it had written one per point into the log).
+  EXPECT_EQ(whole.err.find('\r'), std::string::npos) << whole.err;
   const auto rows = csv_rows(dir / "whole" / "sweep.csv");
   ASSERT_EQ(rows.size(), 7u);  // header and six points
   EXPECT_EQ(rows[1][0], "0");
