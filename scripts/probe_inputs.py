@@ -100,6 +100,7 @@ PROBES = [
     ("--speeds 1:40", ["stability", CG, "--speeds", "1:40"], 2, "expected FROM:TO:N"),
     ("--speeds with N 2.5", ["stability", CG, "--speeds", "1:40:2.5"], 2, "N must be a positive integer"),
     ("--speeds negative", ["stability", CG, "--speeds", "-5,10"], 2, "must be > 0"),
+    ("--speeds decreasing", ["stability", CG, "--speeds", "30,10"], 2, "must increase (10 m/s after 30 m/s)"),
     ("limit-cycle: a million runs (a hang before)", ["limit-cycle", CG, "--speeds", "1:40:1000000",
                                                       "--initial-y", "0.001"], 2, "more than 10000"),
     ("limit-cycle at 1e-9 m/s", ["limit-cycle", CG, "--speeds", "1e-9", "--initial-y", "0.001"], 2,

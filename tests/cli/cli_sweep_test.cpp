@@ -33,6 +33,27 @@ TEST(CliStability, ASpeedWithoutEquilibriumIsReportedAndTheOtherSpeedsAreKept) {
   EXPECT_NE(j["message"].get<std::string>().find("45 m/s"), std::string::npos) << j["message"];
 }
 
+TEST(CliStability, OneSpeedGivesItsModesAndAListIsTheGridSearched) {
+  // One speed: its modes, the hunting mode's stability in the message, no search (it had been refused as "speed
+  // range 2:2 m/s must increase").
+  const auto one = run_cli("stability " + kSuspended + " --speeds 20 --json");
+  ASSERT_EQ(one.code, 0) << one.err;
+  const auto j = nlohmann::json::parse(one.out);
+  ASSERT_EQ(j["hunting"].size(), 1u);
+  EXPECT_EQ(j["search"], "not_searched");
+  EXPECT_TRUE(j["critical_speed"].is_null());
+  EXPECT_NE(j["message"].get<std::string>().find("at 20 m/s is stable"), std::string::npos) << j["message"];
+  // A list of unevenly spaced speeds is searched up to its last; speeds that do not increase are refused before
+  // any work.
+  const auto list = run_cli("stability " + kSuspended + " --speeds 5,10,12 --json");
+  ASSERT_EQ(list.code, 0) << list.err;
+  EXPECT_NE(nlohmann::json::parse(list.out)["message"].get<std::string>().find("up to 12 m/s"), std::string::npos)
+      << list.out;
+  const auto down = run_cli("stability " + kSuspended + " --speeds 30,10");
+  EXPECT_EQ(down.code, 2);
+  EXPECT_NE(down.err.find("must increase (10 m/s after 30 m/s)"), std::string::npos) << down.err;
+}
+
 TEST(CliLimitCycle, ClassifiesEachRunAndWritesItsCycles) {
   const auto dir = test::temp_dir("limit_cycle_cli");
   const auto r = run_cli("limit-cycle " + kCase + " --speeds 30 --initial-y 0.007 --distance 300 --out '" +

@@ -145,10 +145,23 @@ StabilityPoint stability_at(const WheelsetModel& model, double speed, const std:
 }
 
 CriticalSpeed critical_speed(const WheelsetModel& model, double from, double to, int n, double tolerance) {
-  require_positive(from, "lowest speed", "m/s");
-  if (!(to > from)) throw InputError(fmt::format("speed range {}:{} m/s must increase", from, to));
-  if (n < 2) throw InputError("the speed grid needs at least 2 speeds");
+  if (n < 2) throw InputError("the critical-speed search needs at least two speeds");
+  std::vector<double> grid(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) grid[static_cast<std::size_t>(k)] = from + (to - from) * k / (n - 1);
+  return critical_speed(model, grid, tolerance);
+}
+
+CriticalSpeed critical_speed(const WheelsetModel& model, const std::vector<double>& speeds, double tolerance) {
+  if (speeds.size() < 2)
+    throw InputError("the critical-speed search needs at least two speeds (one speed gives only its modes)");
+  require_positive(speeds.front(), "lowest speed", "m/s");
+  for (std::size_t k = 1; k < speeds.size(); ++k)
+    if (!(speeds[k] > speeds[k - 1]))
+      throw InputError(fmt::format("the speeds of a critical-speed search must increase: {} m/s after {} m/s",
+                                   speeds[k], speeds[k - 1]));
   require_positive(tolerance, "critical-speed tolerance", "m/s");
+  const int n = static_cast<int>(speeds.size());
+  const double from = speeds.front(), to = speeds.back();
   CriticalSpeed c;
   solve::SolverSummary& s = c.summary;
   auto finish = [&](solve::SolverTermination t, std::string message) {
@@ -176,7 +189,7 @@ CriticalSpeed critical_speed(const WheelsetModel& model, double from, double to,
   std::optional<double> g0;
   double v0 = from;
   for (; k < n && !g0; ++k) {
-    v0 = from + (to - from) * k / (n - 1);
+    v0 = speeds[static_cast<std::size_t>(k)];
     g0 = growth(v0);
   }
   if (!g0)
@@ -187,7 +200,7 @@ CriticalSpeed critical_speed(const WheelsetModel& model, double from, double to,
                   fmt::format("the hunting mode is unstable already at the lowest speed, {} m/s", v0));
   int failed = 0;
   for (; k < n; ++k) {
-    const double v1 = from + (to - from) * k / (n - 1);
+    const double v1 = speeds[static_cast<std::size_t>(k)];
     const std::optional<double> g1 = growth(v1);
     if (!g1) {
       ++failed;

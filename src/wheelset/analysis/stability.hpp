@@ -78,8 +78,12 @@ struct CriticalSpeed {
   solve::SolverSummary summary;
 };
 
-/// Smallest speed in [from, to] at which the hunting mode's real part crosses zero, located on a grid of n speeds
-/// and refined by bisection to `tolerance` [m/s]. Speeds whose equilibrium fails are skipped.
+/// Smallest speed in [speeds.front(), speeds.back()] at which the hunting mode's real part crosses zero, located
+/// on the grid `speeds` (at least two, increasing, else InputError) and refined by bisection to `tolerance` [m/s].
+/// Speeds whose equilibrium fails are skipped.
+CriticalSpeed critical_speed(const dynamics::WheelsetModel& model, const std::vector<double>& speeds,
+                             double tolerance = 1e-3);
+/// The same on n speeds evenly spaced from `from` to `to`.
 CriticalSpeed critical_speed(const dynamics::WheelsetModel& model, double from, double to, int n, double tolerance = 1e-3);
 
 }  // namespace wheelset::analysis

@@ -66,6 +66,10 @@ StabilityReport stability_report(const Case& c, const std::vector<double>& speed
                                  const std::string& name) {
   if (speeds.empty()) throw InputError("stability: no speeds given");
   for (double v : speeds) require_positive(v, "speed", "m/s");
+  for (std::size_t k = 1; k < speeds.size(); ++k)  // (before any work: the critical-speed search needs it)
+    if (!(speeds[k] > speeds[k - 1]))
+      throw InputError(fmt::format("stability: the speeds must increase ({} m/s after {} m/s)", speeds[k],
+                                   speeds[k - 1]));
   const analysis::LinearMethod method = analysis::linear_method_from_name(method_name);
   const dynamics::WheelsetModel model(analysis::linear_config(c.model, method), c.geometry, c.track);
 
@@ -90,15 +94,29 @@ StabilityReport stability_report(const Case& c, const std::vector<double>& speed
       hunting.push_back({{"speed", v}, {"frequency", p.hunting.frequency}, {"real", p.hunting.eigenvalue.real()},
                          {"damping_ratio", p.hunting.damping_ratio}});
   }
-  const analysis::CriticalSpeed cs =
-      core::stop_signal() ? analysis::CriticalSpeed{}  // (its scan would take as long again)
-                          : analysis::critical_speed(model, speeds.front(), speeds.back(),
-                                                     static_cast<int>(speeds.size()), 1e-3);
+  // The search scans the same speeds (interrupted: not at all, its scan would take as long again); one speed gives
+  // its modes only, and the message says how its hunting mode stands.
+  const bool search = speeds.size() >= 2 && !core::stop_signal();
+  const analysis::CriticalSpeed cs = search ? analysis::critical_speed(model, speeds, 1e-3) : analysis::CriticalSpeed{};
+  std::string message = cs.summary.message;
+  if (speeds.size() == 1 && !core::stop_signal()) {
+    const double v = speeds.front();
+    if (!failed.empty()) {
+      message = fmt::format("no result at {} m/s ({})", v, failed[0]["message"].get<std::string>());
+    } else if (hunting.empty()) {
+      message = fmt::format("no hunting mode at {} m/s", v);
+    } else {
+      const double re = hunting[0]["real"].get<double>();
+      message = fmt::format("the hunting mode at {} m/s is {} (real part {:.4g} 1/s, {:.4g} Hz)", v,
+                            re < 0 ? "stable" : "unstable", re, hunting[0]["frequency"].get<double>());
+    }
+    message += "; a critical speed needs two or more speeds";
+  }
   out.json = {{"method", method_name},
               {"critical_speed", cs.found ? nlohmann::json(cs.speed) : nlohmann::json()},
               {"critical_frequency", cs.found ? nlohmann::json(cs.frequency) : nlohmann::json()},
-              {"message", cs.summary.message},
-              {"search", solve::to_string(cs.summary.termination)},
+              {"message", message},
+              {"search", search ? solve::to_string(cs.summary.termination) : "not_searched"},
               {"hunting", hunting},
               {"failed", failed}};
   if (core::stop_signal()) out.json["interrupted"] = core::stop_message();
