@@ -605,5 +605,45 @@ TEST(Irregularity, AStraightTrackAtAnAngleIsTheSmoothTrackTurned) {
   }
 }
 
+// A short dip of both rails (a raised cosine 0.15 m long at s = 10 m) at 30 m/s: the rigid model's normal forces
+// follow the rails' vertical acceleration at once, and no state carries it, so the error test does not see the
+// dip. Without a limit from the track the 6 ms steps stepped over it: 60 um deep, the run ended at its end time
+// with its smallest normal force 936 N, where steps of at most 0.1 ms find the left wheel lifting at t = 0.333489
+// s; 50 um deep, its smallest normal force was 6519 N against 6110 N. With the steps limited by
+// WheelsetModel::track_step (measured): the lift at the same time to 1e-6 s, and 6110 N to 1 N (79 and 160 steps
+// against the reference's 3346 and 5029).
+TEST(Irregularity, AShortDipOfTheRailsIsNotSteppedOver) {
+  auto with_dip = [](double depth, double max_step) {
+    io::Case c = io::read_case(WHEELSET_SOURCE_DIR "/cases/haque1996/cg_load.toml",
+                               {"simulation.speed=30", "simulation.end_time=0.5", "initial.y=0.001",
+                                fmt::format("simulation.max_step={}", max_step)});
+    const double s0 = 10, L = 0.15;
+    std::vector<double> s = {-1};
+    for (double x = 0; x < 9.8; x += 0.5) s.push_back(x);
+    for (int i = 0; i <= 120; ++i) s.push_back(9.8 + 0.005 * i);
+    for (double x = 10.8; x < 20.1; x += 0.5) s.push_back(x);
+    std::array<std::vector<double>, 2> lat, vert;
+    for (double x : s) {
+      const double u = (x - s0) / L;
+      const double v = u >= 0 && u <= 1 ? -0.5 * depth * (1 - std::cos(2 * std::numbers::pi * u)) : 0.0;
+      for (int r = 0; r < 2; ++r) {
+        lat[r].push_back(0.0);
+        vert[r].push_back(v);
+      }
+    }
+    c.track.set_irregularity(track::Irregularity::from_samples(s, lat, vert, "a dip"));
+    const dynamics::WheelsetModel m(c.model, c.geometry, c.track);
+    return solve::simulate(m, c.initial, c.simulation, [](const solve::Sample&) {});
+  };
+  const solve::SimulationResult lift = with_dip(60e-6, 0), lift_ref = with_dip(60e-6, 1e-4);
+  ASSERT_EQ(lift_ref.termination, solve::Termination::wheel_lift);
+  EXPECT_EQ(lift.termination, solve::Termination::wheel_lift);
+  EXPECT_NEAR(lift.t_end, lift_ref.t_end, 1e-5);
+  const solve::SimulationResult dip = with_dip(50e-6, 0), dip_ref = with_dip(50e-6, 1e-4);
+  ASSERT_EQ(dip_ref.termination, solve::Termination::end_time);
+  EXPECT_EQ(dip.termination, solve::Termination::end_time);
+  EXPECT_NEAR(dip.min_N[0], dip_ref.min_N[0], 100.0);  // 2 % of the static wheel load
+}
+
 }  // namespace
 }  // namespace wheelset

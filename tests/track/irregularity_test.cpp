@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <fstream>
@@ -135,6 +136,69 @@ TEST(Irregularity, MeasuredFile) {
         << e.what();
   }
   std::filesystem::remove_all(dir);
+}
+
+// The largest departure of each rail's vertical curvature z'' from its chord over [s, s + L], sampled at 400 points.
+double chord_departure(const Irregularity& irr, double s, double L) {
+  double worst = 0;
+  for (int r = 0; r < 2; ++r) {
+    const double a = irr.at(r, s).ddz, b = irr.at(r, s + L).ddz;
+    for (int i = 1; i < 400; ++i) {
+      const double f = i / 400.0;
+      worst = std::max(worst, std::abs(irr.at(r, s + f * L).ddz - (a + f * (b - a))));
+    }
+  }
+  return worst;
+}
+
+// The distance over which the rails' vertical curvature stays within tol of its chord (the rigid model's step on
+// irregular track, docs/model.md §5.10): from every start along a short dip and across a synthesised track's
+// period (the walk wraps), z'' departs from its chord by at most tol over the distance given, which reaches at
+// least to the next knot and, in the dip, less than an interval beyond; a parabola (constant curvature) and smooth
+// rails set no limit.
+TEST(Irregularity, TheVerticalResolutionLengthHoldsTheCurvatureToItsChord) {
+  const double tol = 1e-3, depth = 60e-6, L = 0.15;
+  std::vector<double> s;
+  for (int i = 0; i <= 100; ++i) s.push_back(9.9 + 0.0035 * i);
+  std::array<std::vector<double>, 2> lat, vert;
+  for (double x : s)
+    for (int r = 0; r < 2; ++r) {
+      lat[r].push_back(0.0);
+      const double u = std::clamp((x - 10) / L, 0.0, 1.0);
+      vert[r].push_back(-0.5 * depth * (r == 0 ? 1.0 : 0.5) * (1 - std::cos(2 * kPi * u)));
+    }
+  const Irregularity dip = Irregularity::from_samples(s, lat, vert, "a dip");
+  double beyond = 1;  // the least reach past the next knot
+  for (double x = 9.9; x < 10.2; x += 0.002) {
+    const double d = dip.vertical_resolution_length(x, 1.0, tol);
+    const double next_knot = *std::upper_bound(s.begin(), s.end(), x) - x;
+    EXPECT_GE(d, next_knot - 1e-12) << x;  // z'' is linear up to the next knot (the spline is cubic)
+    EXPECT_LE(chord_departure(dip, x, d), tol * (1 + 1e-9)) << x;
+    beyond = std::min(beyond, d - next_knot);
+  }
+  // In the dip the slope of z'' changes at every knot by up to |z''''| h = 320 1/m^2 (h = 3.5 mm): there tol
+  // (1e-3 1/m) holds a distance to less than one interval past the next knot.
+  EXPECT_LT(beyond, 0.0035);
+
+  std::array<std::vector<double>, 2> bent;
+  std::vector<double> p = {0, 1, 2, 3, 4, 5};
+  for (int r = 0; r < 2; ++r)
+    for (double x : p) bent[r].push_back(1e-3 * x * x);
+  const std::vector<double> none(p.size(), 0.0);
+  const Irregularity parabola = Irregularity::from_samples(p, {none, none}, bent, "a parabola");
+  EXPECT_EQ(parabola.vertical_resolution_length(1.5, 2.0, tol), 2.0);
+  EXPECT_EQ(Irregularity().vertical_resolution_length(1.5, 2.0, tol), 2.0);
+
+  SynthesisOptions o;
+  o.fra_class = 6;
+  o.length = 50;
+  o.wavelength_min = 0.5;
+  const Irregularity fra = Irregularity::synthesise(o);
+  for (double x : {49.0, 49.9, 49.99}) {
+    const double d = fra.vertical_resolution_length(x, 5.0, tol);
+    ASSERT_GT(d, 0) << x;
+    EXPECT_LE(chord_departure(fra, x, d), tol * (1 + 1e-9)) << x;
+  }
 }
 
 }  // namespace

@@ -60,6 +60,8 @@ class CubicSpline {
   Eval3 eval(double x, std::size_t& hint) const;
   /// Third derivative on the interval that contains x (piecewise constant).
   double third(double x) const;
+  /// Third derivative on interval i (x_i to x_{i+1}), i < size() - 1.
+  double third_in(std::size_t i) const { return 6 * d_[i]; }
   /// Interval index i with x_i <= x < x_{i+1} (clamped to [0, size-2]).
   std::size_t interval(double x) const;
 

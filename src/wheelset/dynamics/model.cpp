@@ -241,6 +241,14 @@ RailShift WheelsetModel::rail_shift(double t) const {
   return r;
 }
 
+double WheelsetModel::track_step(double t) const {
+  if (!irregular_) return 0;
+  const double V = inputs_.speed, reach = 10 * V;  // (a step of 10 s: no limit)
+  const double L =
+      track_.irregularity().vertical_resolution_length(V * t, reach, kRailAccelerationResolution / (V * V));
+  return L < reach ? L / V : 0.0;
+}
+
 double WheelsetModel::contact_position(int k, double t, const double* x) const {
   const double a = rail_shift(t).a;
   if (!config_.rails.flexible) return x[kY] - a;

@@ -169,6 +169,15 @@ class WheelsetModel {
   double contact_position(int k, double t, const double* x) const;
   /// The rails' common displacement at time t (zero on smooth track).
   RailShift rail_shift(double t) const;
+  /// The longest step [s] from time t that resolves the rails' vertical irregularity, 0 for no limit (smooth
+  /// track): the normal forces follow the rails' vertical accelerations at once and no state carries them, so the
+  /// error test does not see a short dip; a step may span no more track than keeps each rail's vertical
+  /// acceleration V^2 z'' within kRailAccelerationResolution of its chord between the step's ends (docs/model.md
+  /// §5.10).
+  double track_step(double t) const;
+  /// What track_step resolves the rails' vertical acceleration to [m/s^2]: a tenth of gravity, which moves a
+  /// wheel's normal force by about m/2 of it (~860 N, 2 % of the paper's static wheel load).
+  static constexpr double kRailAccelerationResolution = 0.1 * gravity;
 
   /// Normalised lateral force sum(F_y)/(mu W) and yaw moment sum(M_z)/(mu W a) (docs/model.md §12.11).
   double normalized_lateral_force(const Evaluation& e) const;

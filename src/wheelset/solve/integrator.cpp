@@ -109,6 +109,16 @@ struct Integrator::Impl {
       if (!std::isfinite(x[i])) return 1;  // recoverable: a smaller step (ERKStep: advance() restarts)
     return self->sys.rhs(t, x, dx) ? 0 : 1;
   }
+  // OdeSystem::max_step as ARKODE's "stability" limit of the next step (with a CFL fraction of 1; 0: none).
+  static int step_limit(N_Vector yv, realtype t, realtype* hstab, void* user) {
+    *hstab = static_cast<Impl*>(user)->sys.max_step(t, N_VGetArrayPointer(yv));
+    return 0;
+  }
+  // A first step h within the system's limit at (t, y) (0: ARKODE's own estimate, small, is left alone).
+  double within_limit(double h) {
+    const double limit = h > 0 ? sys.max_step(t_internal, N_VGetArrayPointer(y)) : 0.0;
+    return limit > 0 && h > limit ? limit : h;
+  }
   static int g(realtype t, N_Vector yv, realtype* gout, void* user) {
     auto* self = static_cast<Impl*>(user);
     self->sys.events(t, N_VGetArrayPointer(yv), gout);
@@ -160,8 +170,10 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
     ARKStepSetMaxNumSteps(m.mem, options.max_steps);
     ARKStepSetMaxErrTestFails(m.mem, kMaxErrorTestFailures);
     ARKStepSetErrHandlerFn(m.mem, &Impl::silent, nullptr);
-    if (options.initial_step > 0) ARKStepSetInitStep(m.mem, options.initial_step);
+    if (const double h0 = m.within_limit(options.initial_step); h0 > 0) ARKStepSetInitStep(m.mem, h0);
     if (options.max_step > 0) ARKStepSetMaxStep(m.mem, options.max_step);
+    ARKStepSetStabilityFn(m.mem, &Impl::step_limit, &m);
+    ARKStepSetCFLFraction(m.mem, 1.0);
     ARKStepSetInterpolantDegree(m.mem, kInterpolantDegree);
     if (system.num_events() > 0) {
       ARKStepRootInit(m.mem, system.num_events(), &Impl::g);
@@ -179,8 +191,10 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
     ERKStepSetMaxNumSteps(m.mem, options.max_steps);
     ERKStepSetMaxErrTestFails(m.mem, kMaxErrorTestFailures);
     ERKStepSetErrHandlerFn(m.mem, &Impl::silent, nullptr);
-    if (options.initial_step > 0) ERKStepSetInitStep(m.mem, options.initial_step);
+    if (const double h0 = m.within_limit(options.initial_step); h0 > 0) ERKStepSetInitStep(m.mem, h0);
     if (options.max_step > 0) ERKStepSetMaxStep(m.mem, options.max_step);
+    ERKStepSetStabilityFn(m.mem, &Impl::step_limit, &m);
+    ERKStepSetCFLFraction(m.mem, 1.0);
     ERKStepSetInterpolantDegree(m.mem, kInterpolantDegree);
     if (system.num_events() > 0) {
       ERKStepRootInit(m.mem, system.num_events(), &Impl::g);
@@ -318,12 +332,13 @@ void Integrator::reset(double t, const std::vector<double>& x) {
   std::copy(x.begin(), x.end(), N_VGetArrayPointer(m.y));
   N_VScale(1.0, m.y, m.last);
   m.t_internal = t;
+  const double h0 = m.within_limit(m.restart_step);
   if (m.implicit) {
     ARKStepReset(m.mem, t, m.y);
-    if (m.restart_step > 0) ARKStepSetInitStep(m.mem, m.restart_step);
+    if (h0 > 0) ARKStepSetInitStep(m.mem, h0);
   } else {
     ERKStepReset(m.mem, t, m.y);
-    if (m.restart_step > 0) ERKStepSetInitStep(m.mem, m.restart_step);
+    if (h0 > 0) ERKStepSetInitStep(m.mem, h0);
   }
 }
 

@@ -32,6 +32,10 @@ class OdeSystem {
   /// the step back and tries it again from its start with step h (an event the step stepped over, its function
   /// crossing zero and back within it; up to 10 times in a row). 0: the step stands.
   virtual double retry_step(double /*t*/, const double* /*x*/) { return 0; }
+  /// The longest step the system allows from (t, x) [s], beside IntegratorOptions::max_step: for what the error
+  /// test does not see (a prescribed input that acts on no state). 0: no limit. Asked before every step (ARKODE's
+  /// stability function) and at every restart.
+  virtual double max_step(double /*t*/, const double* /*x*/) { return 0; }
 };
 
 enum class Method {

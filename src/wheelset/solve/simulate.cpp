@@ -109,6 +109,9 @@ class WheelsetOde final : public OdeSystem {
     }
     return s_retry < 1 ? s_retry * h : 0.0;
   }
+  /// On irregular track, no step spans a dip of the rails the normal forces follow unseen (a wheel lift of a few
+  /// milliseconds between two step ends): WheelsetModel::track_step.
+  double max_step(double t, const double* /*x*/) override { return model_.track_step(t); }
   /// The start of the next step (after an accepted step, and after an event's change of state), evaluated in e.
   void start_step(double t, const double* x, const double* dx, const Evaluation& e) {
     prev_t_ = t;

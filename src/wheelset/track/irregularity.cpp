@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -133,6 +134,39 @@ RailOffset Irregularity::at(int rail, double s) const {
     r.dz = z.d1, r.ddz = z.d2;
   }
   return r;
+}
+
+double Irregularity::vertical_resolution_length(double s, double ds_max, double tol) const {
+  if (s_.empty() || !(ds_max > 0)) return ds_max;
+  // On a distance L whose slopes of z'' lie in [lo, hi], z'' departs from its chord by at most L (hi - lo) / 4 (the
+  // chord's slope lies between them). The intervals are walked from the one holding s; `start` is the distance from
+  // s to the current interval's start (<= 0 for the first), and L may reach into an interval only as far as the
+  // slopes up to it allow.
+  double allowed = ds_max;
+  const std::size_t last = s_.size() - 2;
+  for (std::size_t k = 2; k < 4; ++k) {
+    const core::CubicSpline& sp = spline_[k];
+    double x = period_ > 0 ? s - period_ * std::floor(s / period_) : s;
+    if (period_ == 0 && x >= s_.back()) continue;  // beyond the samples the rails hold their last place
+    double start = 0;
+    if (x < s_.front()) {
+      start = s_.front() - x;
+      x = s_.front();
+    }
+    std::size_t i = sp.interval(x);
+    start -= x - s_[i];
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    while (start < allowed) {
+      lo = std::min(lo, sp.third_in(i));
+      hi = std::max(hi, sp.third_in(i));
+      if (hi > lo) allowed = std::min(allowed, std::max(start, 4 * tol / (hi - lo)));
+      start += s_[i + 1] - s_[i];
+      if (i < last) ++i;
+      else if (period_ > 0) i = 0;
+      else break;
+    }
+  }
+  return allowed;
 }
 
 }  // namespace wheelset::track

@@ -67,6 +67,11 @@ class Irregularity {
   bool empty() const { return s_.empty(); }
   /// Rail i (0 left, 1 right) at station s.
   RailOffset at(int rail, double s) const;
+  /// The longest distance from station s, at most ds_max [m], over which each rail's vertical curvature z''
+  /// (piecewise linear in s: the splines are cubic) stays within tol [1/m] of its chord between the two ends, by the
+  /// bound L (max z''' - min z''') / 4 over the spline intervals the distance covers: the longest step of the rigid
+  /// constraint model, whose normal forces follow z'' at once (docs/model.md §5.10).
+  double vertical_resolution_length(double s, double ds_max, double tol) const;
   /// The samples (for tests and the PSD check): stations and the four displacements [left y, right y, left z, right z].
   const std::vector<double>& stations() const { return s_; }
   const std::vector<double>& samples(int k) const { return v_[static_cast<std::size_t>(k)]; }
