@@ -1,8 +1,10 @@
 // Cost of the wheelset model and of the analyses on the paper's free wheelset (cases/haque1996/cg_load.toml).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
 
+#include "wheelset/analysis/criteria.hpp"
 #include "wheelset/analysis/limit_cycle.hpp"
 #include "wheelset/analysis/stability.hpp"
 #include "wheelset/analysis/steady_state.hpp"
@@ -167,5 +169,27 @@ void BM_LimitCycleTable(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LimitCycleTable)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The running-safety criteria of a 10 s run sampled every 2 ms (5,001 samples): hunting-like wheel forces with a
+// flange strike every quarter second (what a run and every point of a sweep evaluate after the integration).
+void BM_Criteria10s(benchmark::State& state) {
+  analysis::ForceSeries f;
+  f.dt = 0.002;
+  f.speed = 30;
+  f.mu = 0.375;
+  f.Q0 = {44.7e3, 44.7e3};
+  for (int i = 0; i <= 5000; ++i) {
+    const double t = i * f.dt, strike = std::fmod(t, 0.25) < 0.02 ? 1.0 : 0.0;
+    f.t.push_back(t);
+    for (std::size_t k = 0; k < 2; ++k) {
+      const double s = k == 0 ? 1.0 : -1.0;
+      f.L[k].push_back(2e3 + 8e3 * s * std::sin(12 * t) + 25e3 * strike);
+      f.Q[k].push_back(44.7e3 + 4e3 * s * std::cos(12 * t) + 10e3 * strike);
+      f.angle[k].push_back(strike > 0 ? 1.2 : 0.05);
+    }
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(analysis::evaluate_criteria(f));
+}
+BENCHMARK(BM_Criteria10s)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

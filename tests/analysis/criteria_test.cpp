@@ -186,6 +186,10 @@ TEST(Criteria, JnrDurationRule) {
   const Criterion c = find(evaluate_criteria(series(20, 0.5, pulse(0.2, 0.060, 0.9))), "jnr_qp");
   EXPECT_TRUE(c.exceeded);
   EXPECT_NEAR(c.limit, 0.8, 1e-12);
+  // A run shorter than 50 ms (21 samples): the durations up to its length count, the longer ones hold nothing.
+  const Criterion d = find(evaluate_criteria(series(20, 0.020, pulse(0.005, 0.010, 3.0))), "jnr_qp");
+  EXPECT_FALSE(d.exceeded);
+  EXPECT_NEAR(d.utilisation, 3.0 / (0.04 / 0.010), 1e-9);
 }
 
 TEST(Criteria, WheelUnloadingAndCoarseSamples) {

@@ -247,9 +247,18 @@ std::vector<Criterion> evaluate_criteria(const ForceSeries& f, const CriteriaOpt
     for (std::size_t k = 0; k < 2; ++k) {
       jk[k] = make("jnr_qp", "JNR / RTRI", "wheel Q/P (L/V) held for t, against 0.8 (t >= 0.05 s) or 0.04/t");
       Signal worst_level(n, kNaN), worst_limit(n, kNaN);
+      // h is the level held for m samples, held_level(LV, m), from the one for m - 1: the minimum over the m
+      // samples to i is that of the m - 1 to i and the m - 1 to i - 1 (one pass a duration, no queue).
+      Signal h = LV[k];
       for (int m = 1; m <= w50; ++m) {
         const double t = m * f.dt, lim = t >= 0.05 - 1e-12 ? 0.8 : 0.04 / t;
-        const Signal h = held_level(LV[k], m);
+        const auto mm = static_cast<std::size_t>(m);
+        if (mm > n) {
+          std::fill(h.begin(), h.end(), kNaN);
+        } else if (mm > 1) {
+          for (std::size_t i = n - 1; i + 1 >= mm; --i) h[i] = std::min(h[i], h[i - 1]);
+          h[mm - 2] = kNaN;
+        }
         for (std::size_t i = 0; i < n; ++i)
           if (std::isfinite(h[i]) && (!std::isfinite(worst_level[i]) || h[i] / lim > worst_level[i] / worst_limit[i])) {
             worst_level[i] = h[i];
