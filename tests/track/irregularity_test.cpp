@@ -188,6 +188,20 @@ TEST(Irregularity, TheVerticalResolutionLengthHoldsTheCurvatureToItsChord) {
   const Irregularity parabola = Irregularity::from_samples(p, {none, none}, bent, "a parabola");
   EXPECT_EQ(parabola.vertical_resolution_length(1.5, 2.0, tol), 2.0);
   EXPECT_EQ(Irregularity().vertical_resolution_length(1.5, 2.0, tol), 2.0);
+  const Irregularity lateral_only = Irregularity::from_samples(s, {vert[0], vert[1]}, lat, "lateral only");
+  EXPECT_EQ(lateral_only.vertical_resolution_length(10.0, 2.0, tol), 2.0);
+  // A long wave sampled every 0.5 mm: 256 intervals walked, 0.128 m, answer for the rest.
+  std::vector<double> fine;
+  std::array<std::vector<double>, 2> wave, flat;
+  for (int i = 0; i <= 4000; ++i) {
+    fine.push_back(0.0005 * i);
+    for (int r = 0; r < 2; ++r) {
+      wave[r].push_back(1e-3 * std::sin(2 * kPi * fine.back() / 20));
+      flat[r].push_back(0.0);
+    }
+  }
+  const Irregularity long_wave = Irregularity::from_samples(fine, flat, wave, "a long wave");
+  EXPECT_NEAR(long_wave.vertical_resolution_length(0.5, 1.0, tol), 256 * 0.0005, 1e-9);
 
   SynthesisOptions o;
   o.fra_class = 6;

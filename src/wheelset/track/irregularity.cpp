@@ -58,6 +58,10 @@ Irregularity Irregularity::from_samples(std::vector<double> s, std::array<std::v
         throw InputError(fmt::format("{}: sample {}: a displacement is not finite", where, i + 1));
     r.spline_[k] = core::CubicSpline(s, r.v_[k]);
   }
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::vector<double>& z = r.v_[2 + k];
+    r.vertical_level_[k] = std::all_of(z.begin(), z.end(), [&](double v) { return v == z.front(); });
+  }
   r.s_ = std::move(s);
   r.description_ = where;
   return r;
@@ -145,6 +149,7 @@ double Irregularity::vertical_resolution_length(double s, double ds_max, double 
   double allowed = ds_max;
   const std::size_t last = s_.size() - 2;
   for (std::size_t k = 2; k < 4; ++k) {
+    if (vertical_level_[k - 2]) continue;  // a rail at one height throughout (a lateral-only file)
     const core::CubicSpline& sp = spline_[k];
     double x = period_ > 0 ? s - period_ * std::floor(s / period_) : s;
     if (period_ == 0 && x >= s_.back()) continue;  // beyond the samples the rails hold their last place
@@ -156,7 +161,11 @@ double Irregularity::vertical_resolution_length(double s, double ds_max, double 
     std::size_t i = sp.interval(x);
     start -= x - s_[i];
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    while (start < allowed) {
+    for (int walked = 0; start < allowed; ++walked) {
+      if (walked == kMaxIntervals) {  // (what was walked holds: a finely sampled file bounds the cost a step)
+        allowed = start;
+        break;
+      }
       lo = std::min(lo, sp.third_in(i));
       hi = std::max(hi, sp.third_in(i));
       if (hi > lo) allowed = std::min(allowed, std::max(start, 4 * tol / (hi - lo)));

@@ -70,7 +70,8 @@ class Irregularity {
   /// The longest distance from station s, at most ds_max [m], over which each rail's vertical curvature z''
   /// (piecewise linear in s: the splines are cubic) stays within tol [1/m] of its chord between the two ends, by the
   /// bound L (max z''' - min z''') / 4 over the spline intervals the distance covers: the longest step of the rigid
-  /// constraint model, whose normal forces follow z'' at once (docs/model.md §5.10).
+  /// constraint model, whose normal forces follow z'' at once (docs/model.md §5.10). It walks at most 256
+  /// intervals a rail (the distance they cover is then the answer).
   double vertical_resolution_length(double s, double ds_max, double tol) const;
   /// The samples (for tests and the PSD check): stations and the four displacements [left y, right y, left z, right z].
   const std::vector<double>& stations() const { return s_; }
@@ -81,6 +82,8 @@ class Irregularity {
   std::vector<double> s_;
   std::array<std::vector<double>, 4> v_;
   std::array<core::CubicSpline, 4> spline_;
+  std::array<bool, 2> vertical_level_{true, true};  ///< rail k's vertical displacement is one value throughout
+  static constexpr int kMaxIntervals = 256;         ///< vertical_resolution_length walks at most these a rail
   double period_ = 0;  ///< > 0: synthesised, periodic with this length [m]
   std::string description_;
 };
