@@ -144,6 +144,13 @@ StabilityPoint stability_at(const WheelsetModel& model, double speed, const std:
   return p;
 }
 
+void require_increasing_speeds(const std::vector<double>& speeds, const std::string& what) {
+  for (std::size_t k = 1; k < speeds.size(); ++k)
+    if (!(speeds[k] > speeds[k - 1]))
+      throw InputError(fmt::format("{}: the speeds must increase ({} m/s after {} m/s)", what, speeds[k],
+                                   speeds[k - 1]));
+}
+
 CriticalSpeed critical_speed(const WheelsetModel& model, double from, double to, int n, double tolerance) {
   if (n < 2) throw InputError("the critical-speed search needs at least two speeds");
   std::vector<double> grid(static_cast<std::size_t>(n));
@@ -155,10 +162,7 @@ CriticalSpeed critical_speed(const WheelsetModel& model, const std::vector<doubl
   if (speeds.size() < 2)
     throw InputError("the critical-speed search needs at least two speeds (one speed gives only its modes)");
   require_positive(speeds.front(), "lowest speed", "m/s");
-  for (std::size_t k = 1; k < speeds.size(); ++k)
-    if (!(speeds[k] > speeds[k - 1]))
-      throw InputError(fmt::format("the speeds of a critical-speed search must increase: {} m/s after {} m/s",
-                                   speeds[k], speeds[k - 1]));
+  require_increasing_speeds(speeds, "critical-speed search");
   require_positive(tolerance, "critical-speed tolerance", "m/s");
   const int n = static_cast<int>(speeds.size());
   const double from = speeds.front(), to = speeds.back();

@@ -78,6 +78,9 @@ struct CriticalSpeed {
   solve::SolverSummary summary;
 };
 
+/// InputError ("<what>: the speeds must increase (b m/s after a m/s)") unless each speed exceeds the one before.
+void require_increasing_speeds(const std::vector<double>& speeds, const std::string& what);
+
 /// Smallest speed in [speeds.front(), speeds.back()] at which the hunting mode's real part crosses zero, located
 /// on the grid `speeds` (at least two, increasing, else InputError) and refined by bisection to `tolerance` [m/s].
 /// Speeds whose equilibrium fails are skipped.

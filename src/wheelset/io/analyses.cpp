@@ -66,10 +66,7 @@ StabilityReport stability_report(const Case& c, const std::vector<double>& speed
                                  const std::string& name) {
   if (speeds.empty()) throw InputError("stability: no speeds given");
   for (double v : speeds) require_positive(v, "speed", "m/s");
-  for (std::size_t k = 1; k < speeds.size(); ++k)  // (before any work: the critical-speed search needs it)
-    if (!(speeds[k] > speeds[k - 1]))
-      throw InputError(fmt::format("stability: the speeds must increase ({} m/s after {} m/s)", speeds[k],
-                                   speeds[k - 1]));
+  analysis::require_increasing_speeds(speeds, "stability");  // before any work: the search needs it
   const analysis::LinearMethod method = analysis::linear_method_from_name(method_name);
   const dynamics::WheelsetModel model(analysis::linear_config(c.model, method), c.geometry, c.track);
 
